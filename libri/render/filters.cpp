@@ -118,6 +118,23 @@ FilterTable::FilterTable(PixelFilterFn fn, float xw, float yw)
             float x = -rx_ + (float(i) + 0.5f) / sx_, y = -ry_ + (float(j) + 0.5f) / sy_;
             table_[size_t(j) * size_t(nx_) + size_t(i)] = fn(x, y, 2 * rx_, 2 * ry_);
         }
+    // Separable when every entry is the product of its row's and column's entries through
+    // the centre cell, divided by the centre value (to a relative 1e-5 of the largest).
+    const int ic = nx_ / 2, jc = ny_ / 2;
+    const float centre = table_[size_t(jc) * size_t(nx_) + size_t(ic)];
+    float largest = 0;
+    for (float v : table_) largest = std::max(largest, std::fabs(v));
+    if (centre == 0 || largest == 0) return;
+    std::vector<float> along(static_cast<size_t>(nx_)), across(static_cast<size_t>(ny_));
+    for (int i = 0; i < nx_; ++i) along[size_t(i)] = table_[size_t(jc) * size_t(nx_) + size_t(i)];
+    for (int j = 0; j < ny_; ++j) across[size_t(j)] = table_[size_t(j) * size_t(nx_) + size_t(ic)] / centre;
+    for (int j = 0; j < ny_; ++j)
+        for (int i = 0; i < nx_; ++i)
+            if (std::fabs(along[size_t(i)] * across[size_t(j)] - table_[size_t(j) * size_t(nx_) + size_t(i)]) >
+                1e-5f * largest)
+                return;
+    alongX_ = std::move(along);
+    alongY_ = std::move(across);
 }
 
 }  // namespace ribbon

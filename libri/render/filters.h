@@ -28,11 +28,26 @@ public:
         return table_[size_t(j) * size_t(nx_) + size_t(i)];
     }
 
+    // A filter whose table is a product of a function of x and one of y (box, triangle,
+    // gaussian, sinc, the separable Catmull-Rom, ...): weight(dx, dy) is then, to
+    // rounding, weightX(dx) * weightY(dy) times a constant that the division by the sum
+    // of the weights removes.
+    bool separable() const { return !alongX_.empty(); }
+    float weightX(float dx) const {
+        if (dx <= -rx_ || dx >= rx_) return 0;
+        return alongX_[size_t(std::min(int((dx + rx_) * sx_), nx_ - 1))];
+    }
+    float weightY(float dy) const {
+        if (dy <= -ry_ || dy >= ry_) return 0;
+        return alongY_[size_t(std::min(int((dy + ry_) * sy_), ny_ - 1))];
+    }
+
 private:
     float rx_, ry_;
     int nx_, ny_;
     float sx_, sy_;
     std::vector<float> table_;
+    std::vector<float> alongX_, alongY_;   // the factors of a separable table, else empty
 };
 
 }  // namespace ribbon

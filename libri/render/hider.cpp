@@ -101,14 +101,14 @@ ForwardShare::~ForwardShare() {
         if (g.use_count() == 1 && g->counted) liveGridBytes->fetch_sub(g->bytes());
 }
 
-struct Sample {
-    float x, y, time, lu, lv;
-    float opaqueZ, secondZ;
+// What a sample keeps of its nearest opaque point besides the depth: valid only where the
+// depth is finite. Positions and depths are arrays of their own (Hider::Impl::Buffer), so
+// the visibility test of a micropolygon reads 12 bytes a sample, not the whole record.
+struct SampleHit {
     float C[3];
-    uint32_t opaqueId;
-    int aov;        // offset of the opaque point's outputs in the aov pool, -1 none
-    int trans;      // head of the transparent list, -1 none
-    bool opaqueMatte;
+    uint32_t id;
+    int aov;        // offset of the point's outputs in the aov pool
+    bool matte;
 };
 
 // A transparent visible point. `reach` is the depth range of the micropolygon that made
@@ -172,6 +172,7 @@ struct Hider::Impl {
     // its samples nearer than nearZ are dropped (orthographic: eyeZ is -infinity).
     float eyeZ;
     bool motion;                   // shutter open < close
+    bool midpoint;                 // Hider "hidden" "depthfilter" "midpoint"
     std::vector<std::unique_ptr<BucketState>> buckets;
     std::vector<FrameBuffer::Channel> aovs;   // shader outputs the displays want
     int aovFloats = 0;
@@ -226,12 +227,23 @@ struct Hider::Impl {
 
     struct Buffer {
         int px0, py0, pw, ph;     // pixel region (bucket plus margin)
-        std::vector<Sample> samples;
+        // Per sample, pixel by pixel with spp samples each: the raster position (a
+        // pixel's spp x positions, then its y positions), the nearest opaque depth, what that point left (valid where the depth is
+        // finite) and the head of the transparent list (-1 none). With motion or depth of
+        // field, `when` holds time, lens u and lens v; with the "midpoint" depth filter,
+        // `second` the nearest depth behind the opaque one.
+        std::vector<float> xy;
+        std::vector<float> depth;
+        std::vector<SampleHit> hit;
+        std::vector<int> trans;
+        std::vector<float> when;
+        std::vector<float> second;
         std::vector<float> pixelDepth;   // per pixel: farthest opaque depth of its samples
         std::vector<uint8_t> depthStale; // per pixel: pixelDepth must be recomputed
         uint64_t hits = 0;               // samples that took a visible point
         std::vector<uint8_t> touched;    // per pixel: some sample has a visible point
-        std::vector<float> values;       // resolved samples (scratch)
+        std::vector<float> acc;          // filtered sums per bucket pixel (scratch)
+        std::vector<float> weights;      // filter weights of one sample (scratch)
         std::vector<TransNode> nodes;
         std::vector<float> aovPool;
         int bucketX0, bucketX1, bucketY0, bucketY1;   // the bucket's own pixels
@@ -250,38 +262,49 @@ struct Hider::Impl {
         b.py0 = b.bucketY0 - margin;
         b.pw = b.bucketX1 - b.bucketX0 + 2 * margin;
         b.ph = b.bucketY1 - b.bucketY0 + 2 * margin;
-        b.samples.resize(size_t(b.pw) * size_t(b.ph) * size_t(spp));
-        b.pixelDepth.assign(size_t(b.pw) * size_t(b.ph), kInf);
-        b.depthStale.assign(size_t(b.pw) * size_t(b.ph), 0);
+        const size_t pixels = size_t(b.pw) * size_t(b.ph), ns = pixels * size_t(spp);
+        const bool dof = cam.depthOfField(), timed = motion || dof;
+        b.xy.resize(2 * ns + QuadSetup::Row::kWidth);   // a row test reads past a pixel's last sample
+        b.depth.assign(ns, kInf);
+        b.hit.resize(ns);
+        b.trans.assign(ns, -1);
+        if (timed) b.when.resize(3 * ns);
+        if (midpoint) b.second.assign(ns, kInf);
+        b.pixelDepth.assign(pixels, kInf);
+        b.depthStale.assign(pixels, 0);
         b.hits = 0;
         b.nodes.clear();
         b.aovPool.clear();
-        b.touched.assign(size_t(b.pw) * size_t(b.ph), 0);
+        b.touched.assign(pixels, 0);
         float t0 = cam.shutter[0], t1 = cam.shutter[1];
-        bool dof = cam.depthOfField();
         const float inv16 = 1.0f / 65536.0f, inv8 = 1.0f / 256.0f;
+        const float stepX = 1.0f / float(sx), stepY = 1.0f / float(sy);
+        size_t k = 0;
         for (int j = 0; j < b.ph; ++j)
             for (int i = 0; i < b.pw; ++i) {
                 int px = b.px0 + i, py = b.py0 + j;
-                uint64_t pk = vm::hash64(pixelKey(px, py, 0, 77));
+                uint64_t pk = timed ? vm::hash64(pixelKey(px, py, 0, 77)) : 0;
                 int toff = int(pk % uint64_t(spp)), loff = int((pk >> 32) % uint64_t(spp));
-                for (int s = 0; s < spp; ++s) {
-                    Sample& sm = b.samples[(size_t(j) * size_t(b.pw) + size_t(i)) * size_t(spp) + size_t(s)];
+                float* xs = &b.xy[2 * k];   // the pixel's x positions, then its y positions
+                float* ys = xs + spp;
+                for (int s = 0; s < spp; ++s, ++k) {
                     // One hash per sample: 16 bits each for the x and y jitter and the time,
                     // 8 bits each for the lens position inside its stratum.
                     uint64_t h = vm::hash64(pixelKey(px, py, s, 1));
                     int ix = s % sx, iy = s / sx;
                     float jx = opt.jitter ? (float(h & 0xffffu) + 0.5f) * inv16 : 0.5f;
                     float jy = opt.jitter ? (float((h >> 16) & 0xffffu) + 0.5f) * inv16 : 0.5f;
-                    sm.x = float(px) + (float(ix) + jx) / float(sx);
-                    sm.y = float(py) + (float(iy) + jy) / float(sy);
-                    sm.time = t0;
+                    xs[s] = float(px) + (float(ix) + jx) * stepX;
+                    ys[s] = float(py) + (float(iy) + jy) * stepY;
+                    if (!timed) continue;
+                    float* w = &b.when[3 * k];
+                    w[0] = t0;
                     if (motion) {
                         int ts = (s * timeStep + toff) % spp;
                         float tj = opt.jitter ? (float((h >> 32) & 0xffffu) + 0.5f) * inv16 : 0.5f;
-                        sm.time = t0 + (t1 - t0) * (float(ts) + tj) / float(spp);
+                        w[0] = t0 + (t1 - t0) * (float(ts) + tj) / float(spp);
                     }
-                    sm.lu = sm.lv = 0;
+                    w[1] = w[2] = 0;
                     if (dof) {
                         int ls = (s * lensStep + loff) % spp;
                         float a = (float(ls % sx) + (float((h >> 48) & 0xffu) + 0.5f) * inv8) / float(sx) * 2 - 1;
@@ -295,16 +318,9 @@ struct Hider::Impl {
                         } else {
                             r = c, phi = (kPi / 2) - (kPi / 4) * (a / c);
                         }
-                        sm.lu = r * std::cos(phi);
-                        sm.lv = r * std::sin(phi);
+                        w[1] = r * std::cos(phi);
+                        w[2] = r * std::sin(phi);
                     }
-                    sm.opaqueZ = kInf;
-                    sm.secondZ = kInf;
-                    sm.C[0] = sm.C[1] = sm.C[2] = 0;
-                    sm.opaqueId = 0;
-                    sm.aov = -1;
-                    sm.trans = -1;
-                    sm.opaqueMatte = false;
                 }
             }
     }
@@ -321,9 +337,9 @@ struct Hider::Impl {
             for (int i = i0; i <= i1; ++i) {
                 size_t p = size_t(j) * size_t(b.pw) + size_t(i);
                 if (b.depthStale[p]) {
-                    const Sample* first = &b.samples[p * size_t(spp)];
+                    const float* first = &b.depth[p * size_t(spp)];
                     float far = 0;
-                    for (int s = 0; s < spp; ++s) far = std::max(far, first[s].opaqueZ);
+                    for (int s = 0; s < spp; ++s) far = std::max(far, first[s]);
                     b.pixelDepth[p] = far;
                     b.depthStale[p] = 0;
                 }
@@ -333,12 +349,14 @@ struct Hider::Impl {
         return d;
     }
 
-    // The "midpoint" depth filter's second surface: a hit at `z` behind the sample's
+    // The "midpoint" depth filter's second surface: a hit at `z` behind sample k's
     // nearest opaque one. A hit at the same depth (within 1e-4 of it, relative) is the same
     // surface seen twice, where the sample lies on the edge shared by two micropolygons or
     // two grids, and is not a second surface.
-    static void noteBehind(Sample& sm, float z) {
-        if (z > sm.opaqueZ + 1e-4f * std::fabs(sm.opaqueZ)) sm.secondZ = std::min(sm.secondZ, z);
+    void noteBehind(Buffer& b, size_t k, float z) const {
+        if (!midpoint) return;
+        float o = b.depth[k];
+        if (z > o + 1e-4f * std::fabs(o)) b.second[k] = std::min(b.second[k], z);
     }
 
     // Where a micropolygon lies for the seam test of transparent points: its depth range
@@ -354,38 +372,42 @@ struct Hider::Impl {
         return {zmax - zmin, winding >= 0};
     }
 
-    void insert(Buffer& b, Sample& sm, size_t pixel, float z, const float* C, const float* O, uint32_t id,
+    // A visible point at depth z for sample k (of buffer pixel `pixel`), nearer than its
+    // nearest opaque point.
+    void insert(Buffer& b, size_t k, size_t pixel, float z, const float* C, const float* O, uint32_t id,
                 const float* aovValues, bool matte, MicropolygonShape shape) {
         bool opaque = O[0] >= opt.opacityThreshold[0] && O[1] >= opt.opacityThreshold[1] &&
                       O[2] >= opt.opacityThreshold[2];
-        if (z >= sm.opaqueZ) {
-            noteBehind(sm, z);
+        if (z >= b.depth[k]) {
+            noteBehind(b, k, z);
             return;
         }
         ++b.hits;
         b.touched[pixel] = 1;
         if (opaque) {
-            float old = sm.opaqueZ;
-            sm.opaqueZ = z;
-            noteBehind(sm, old);
-            sm.C[0] = C[0], sm.C[1] = C[1], sm.C[2] = C[2];
-            sm.opaqueId = id;
-            sm.opaqueMatte = matte;
+            float old = b.depth[k];
+            b.depth[k] = z;
+            noteBehind(b, k, old);
+            SampleHit& h = b.hit[k];
+            h.C[0] = C[0], h.C[1] = C[1], h.C[2] = C[2];
+            h.id = id;
+            h.matte = matte;
             if (aovFloats) {
-                if (sm.aov < 0) {
-                    sm.aov = int(b.aovPool.size());
+                // The first opaque point of the sample takes a place in the pool.
+                if (old == kInf) {
+                    h.aov = int(b.aovPool.size());
                     b.aovPool.resize(b.aovPool.size() + size_t(aovFloats));
                 }
-                std::memcpy(&b.aovPool[size_t(sm.aov)], aovValues, sizeof(float) * size_t(aovFloats));
+                std::memcpy(&b.aovPool[size_t(h.aov)], aovValues, sizeof(float) * size_t(aovFloats));
             }
             b.depthStale[pixel] = 1;
             return;
         }
         TransNode n;
         n.z = z;
-        for (int k = 0; k < 3; ++k) n.C[k] = C[k], n.O[k] = O[k];
+        for (int c = 0; c < 3; ++c) n.C[c] = C[c], n.O[c] = O[c];
         n.id = id;
-        n.next = sm.trans;
+        n.next = b.trans[k];
         n.matte = matte;
         n.reach = shape.reach;
         n.front = shape.front;
@@ -394,20 +416,21 @@ struct Hider::Impl {
             n.aov = int(b.aovPool.size());
             b.aovPool.insert(b.aovPool.end(), aovValues, aovValues + aovFloats);
         }
-        sm.trans = int(b.nodes.size());
+        b.trans[k] = int(b.nodes.size());
         b.nodes.push_back(n);
     }
-
     void sampleGrid(Buffer& b, const SampledGrid& g) {
         int nu = g.nu, nv = g.nv, n = nu * nv;
         bool moving = g.x.size() > 1;
         bool dof = !g.coc.empty();
+        const bool still = !moving && !dof;
         const bool clipping = !cam.clipPlanes.empty();
         std::vector<float> Cm(3), Om(3), Am(size_t(std::max(aovFloats, 1)));
         float bx0 = float(b.px0), by0 = float(b.py0), bx1 = float(b.px0 + b.pw), by1 = float(b.py0 + b.ph);
         float maxCoc = 0;
         if (dof)
             for (float c : g.coc) maxCoc = std::max(maxCoc, std::fabs(c));
+        QuadSetup::Row row;
         for (const SampledGrid::Block& blk : g.blocks) {
             if (blk.xmax < bx0 || blk.xmin >= bx1 || blk.ymax < by0 || blk.ymin >= by1) continue;
             if (g.cullHidden && blk.zmin > occluderDepth(b, blk.xmin, blk.xmax, blk.ymin, blk.ymax)) continue;
@@ -443,54 +466,31 @@ struct Hider::Impl {
                 int pj0 = std::max(b.py0, int(std::floor(ymin))), pj1 = std::min(b.py0 + b.ph - 1, int(std::floor(ymax)));
                 float ax[4] = {0, 0, 0, 0}, ay[4] = {0, 0, 0, 0}, az[4] = {0, 0, 0, 0};
                 QuadSetup quad{};
-                bool still = !moving && !dof;
                 if (still) {
                     for (int k = 0; k < 4; ++k)
                         ax[k] = g.x[0][size_t(vi[k])], ay[k] = g.y[0][size_t(vi[k])], az[k] = g.z[0][size_t(vi[k])];
                     quad.set(ax, ay);
                 }
-                // The test of one sample against this micropolygon.
-                auto visit = [&](Sample& sm, size_t pixel) __attribute__((always_inline)) {
-                    if (!still) {
-                        // Vertices at the sample's time, moved by its lens position.
-                        float tt = sm.time;
-                        size_t k0 = 0;
-                        while (k0 + 2 < g.times.size() && tt > g.times[k0 + 1]) ++k0;
-                        size_t k1 = moving ? std::min(k0 + 1, g.x.size() - 1) : 0;
-                        float f = 0;
-                        if (moving && g.times.size() > k0 + 1 && g.times[k1] > g.times[k0])
-                            f = clampf((tt - g.times[k0]) / (g.times[k1] - g.times[k0]), 0, 1);
-                        for (int k = 0; k < 4; ++k) {
-                            size_t v = size_t(vi[k]);
-                            ax[k] = g.x[k0][v] + f * (g.x[k1][v] - g.x[k0][v]);
-                            ay[k] = g.y[k0][v] + f * (g.y[k1][v] - g.y[k0][v]);
-                            az[k] = g.z[k0][v] + f * (g.z[k1][v] - g.z[k0][v]);
-                            if (dof) {
-                                ax[k] += sm.lu * g.coc[v];
-                                ay[k] += sm.lv * g.coc[v];
-                            }
-                        }
-                    }
-                    // Two triangles a b c and a c d.
-                    float w[4];
-                    if (still ? !quad.weights(sm.x, sm.y, w) : !insideQuad(ax, ay, sm.x, sm.y, w)) return;
+                // A sample si at (sxr, syr) inside the micropolygon, with the weights w of
+                // its corners: depth, trim and clipping tests, then the visible point.
+                auto hit = [&](size_t si, float sxr, float syr, const float* w, size_t pixel) __attribute__((always_inline)) {
                     if (g.trim) {
                         float u = 0, v = 0;
                         for (int k = 0; k < 4; ++k) u += w[k] * g.u[size_t(vi[k])], v += w[k] * g.v[size_t(vi[k])];
                         if (g.trim->trimmedAway(u, v)) return;
                     }
                     float z = w[0] * az[0] + w[1] * az[1] + w[2] * az[2] + w[3] * az[3];
-                    if (z < nearZ || z > farZ || z >= sm.opaqueZ) {
-                        if (z >= sm.opaqueZ) noteBehind(sm, z);
+                    if (z < nearZ || z > farZ || z >= b.depth[si]) {
+                        if (z >= b.depth[si]) noteBehind(b, si, z);
                         return;
                     }
                     if (clipping) {
                         // The surface point this sample sees (without its lens shift).
-                        float x = sm.x, y = sm.y;
+                        float x = sxr, y = syr;
                         if (dof)
-                            for (int k = 0; k < 4; ++k) {
-                                float c = w[k] * g.coc[size_t(vi[k])];
-                                x -= sm.lu * c, y -= sm.lv * c;
+                            for (int c = 0; c < 4; ++c) {
+                                float r = w[c] * g.coc[size_t(vi[c])];
+                                x -= b.when[3 * si + 1] * r, y -= b.when[3 * si + 2] * r;
                             }
                         if (cam.clipped(cam.fromRaster(x, y, z))) return;
                     }
@@ -511,28 +511,57 @@ struct Hider::Impl {
                         }
                         Cp = Cs, Op = Os;
                     }
-                    insert(b, sm, pixel, z, Cp, Op, g.id, Ap, g.matte, shapeOf(ax, ay, az));
+                    insert(b, si, pixel, z, Cp, Op, g.id, Ap, g.matte, shapeOf(ax, ay, az));
                 };
                 for (int py = pj0; py <= pj1; ++py)
                     for (int px = pi0; px <= pi1; ++px) {
                         size_t pixel = size_t(py - b.py0) * size_t(b.pw) + size_t(px - b.px0);
-                        Sample* ss = &b.samples[pixel * size_t(spp)];
+                        const size_t first = pixel * size_t(spp);
+                        const float* xs = &b.xy[2 * first];
+                        const float* ys = xs + spp;
                         if (!still) {
-                            for (int s = 0; s < spp; ++s) visit(ss[s], pixel);
+                            for (int s = 0; s < spp; ++s) {
+                                // Vertices at the sample's time, moved by its lens position.
+                                const size_t si = first + size_t(s);
+                                const float* when = &b.when[3 * si];
+                                size_t k0 = 0;
+                                while (k0 + 2 < g.times.size() && when[0] > g.times[k0 + 1]) ++k0;
+                                size_t k1 = moving ? std::min(k0 + 1, g.x.size() - 1) : 0;
+                                float f = 0;
+                                if (moving && g.times.size() > k0 + 1 && g.times[k1] > g.times[k0])
+                                    f = clampf((when[0] - g.times[k0]) / (g.times[k1] - g.times[k0]), 0, 1);
+                                for (int k = 0; k < 4; ++k) {
+                                    size_t v = size_t(vi[k]);
+                                    ax[k] = g.x[k0][v] + f * (g.x[k1][v] - g.x[k0][v]);
+                                    ay[k] = g.y[k0][v] + f * (g.y[k1][v] - g.y[k0][v]);
+                                    az[k] = g.z[k0][v] + f * (g.z[k1][v] - g.z[k0][v]);
+                                    if (dof) {
+                                        ax[k] += when[1] * g.coc[v];
+                                        ay[k] += when[2] * g.coc[v];
+                                    }
+                                }
+                                float w[4];
+                                if (insideQuad(ax, ay, xs[s], ys[s], w)) hit(si, xs[s], ys[s], w, pixel);
+                            }
                             continue;
                         }
                         // Samples are stratified: sample (ix, iy) lies in sub-cell (ix, iy) of
-                        // an sx x sy split of its pixel, so only the sub-cells the bound
-                        // touches need testing.
+                        // an sx x sy split of its pixel, so only the rows and columns of
+                        // sub-cells the bound touches are tested, a row at a time.
                         int ix0 = std::max(0, int((xmin - float(px)) * float(sx)));
                         int ix1 = std::min(sx - 1, int((xmax - float(px)) * float(sx)));
                         int iy0 = std::max(0, int((ymin - float(py)) * float(sy)));
                         int iy1 = std::min(sy - 1, int((ymax - float(py)) * float(sy)));
                         for (int iy = iy0; iy <= iy1; ++iy)
-                            for (int ix = ix0; ix <= ix1; ++ix) {
-                                Sample& sm = ss[iy * sx + ix];
-                                if (sm.x < xmin || sm.x > xmax || sm.y < ymin || sm.y > ymax) continue;
-                                visit(sm, pixel);
+                            for (int c0 = ix0; c0 <= ix1; c0 += QuadSetup::Row::kWidth) {
+                                const int s0 = iy * sx + c0, count = std::min(QuadSetup::Row::kWidth, ix1 + 1 - c0);
+                                if (!quad.test(xs + s0, ys + s0, count, row)) continue;
+                                for (int c = 0; c < count; ++c) {
+                                    if (!row.in[c]) continue;
+                                    float w[4];
+                                    row.weights(c, w);
+                                    hit(first + size_t(s0 + c), xs[s0 + c], ys[s0 + c], w, pixel);
+                                }
                             }
                     }
             }
@@ -556,13 +585,18 @@ struct Hider::Impl {
             for (int k = 0; k < 5; ++k) {
                 int i = ends[k][0], j = ends[k][1];
                 bool iFirst = ax[i] < ax[j] || (ax[i] == ax[j] && ay[i] <= ay[j]);
-                int o = iFirst ? i : j, q = iFirst ? j : i;
-                e[k] = {ax[o], ay[o], ax[q] - ax[o], ay[q] - ay[o], iFirst ? 1.0f : -1.0f};
+                float ox = iFirst ? ax[i] : ax[j], oy = iFirst ? ay[i] : ay[j];
+                float qx = iFirst ? ax[j] : ax[i], qy = iFirst ? ay[j] : ay[i];
+                e[k] = {ox, oy, qx - ox, qy - oy, iFirst ? 1.0f : -1.0f};
             }
         }
-        bool weights(float x, float y, float w[4]) const {
-            float e01 = e[0].at(x, y), e12 = e[1].at(x, y), e20 = e[2].at(x, y);
-            float e23 = e[3].at(x, y), e30 = e[4].at(x, y);
+        // Inside the triangle whose edge values are a, b, c: all of the sign of their sum.
+        static bool inside(float a, float b, float c) {
+            float d = a + b + c;
+            return (d > 0 && a >= 0 && b >= 0 && c >= 0) || (d < 0 && a <= 0 && b <= 0 && c <= 0);
+        }
+        // Barycentric weights from the five edge values (triangle a b c first).
+        static bool weightsOf(float e01, float e12, float e20, float e23, float e30, float w[4]) {
             // Triangle a b c: weights of a, b, c are the edge functions of b-c, c-a, a-b.
             if (inside(e12, e20, e01)) {
                 float d = e12 + e20 + e01;
@@ -577,11 +611,34 @@ struct Hider::Impl {
             }
             return false;
         }
-        static bool inside(float a, float b, float c) {
-            float d = a + b + c;
-            if (d > 0) return a >= 0 && b >= 0 && c >= 0;
-            if (d < 0) return a <= 0 && b <= 0 && c <= 0;
-            return false;
+        bool weights(float x, float y, float w[4]) const {
+            return weightsOf(e[0].at(x, y), e[1].at(x, y), e[2].at(x, y), e[3].at(x, y), e[4].at(x, y), w);
+        }
+        // The edge values of a row of samples, computed together (the loop vectorises),
+        // and which of them are inside.
+        struct Row {
+            static constexpr int kWidth = 4;
+            float v[5][kWidth];
+            int32_t in[kWidth];
+            void weights(int c, float w[4]) const { weightsOf(v[0][c], v[1][c], v[2][c], v[3][c], v[4][c], w); }
+        };
+        // Tests the first `count` (<= Row::kWidth) samples at xs, ys; true if any is
+        // inside. Reads Row::kWidth values at each (the buffer is padded for it).
+        bool test(const float* xs, const float* ys, int count, Row& r) const {
+            for (int c = 0; c < Row::kWidth; ++c) {
+                const float x = xs[c], y = ys[c];
+                float v[5];
+                for (int k = 0; k < 5; ++k) v[k] = r.v[k][c] = e[k].sign * (e[k].dx * (y - e[k].oy) - e[k].dy * (x - e[k].ox));
+                const float d1 = v[1] + v[2] + v[0], d2 = v[3] + v[4] - v[2];
+                const int32_t abc = ((d1 > 0) & (v[1] >= 0) & (v[2] >= 0) & (v[0] >= 0)) |
+                                    ((d1 < 0) & (v[1] <= 0) & (v[2] <= 0) & (v[0] <= 0));
+                const int32_t acd = ((d2 > 0) & (v[3] >= 0) & (v[4] >= 0) & (-v[2] >= 0)) |
+                                    ((d2 < 0) & (v[3] <= 0) & (v[4] <= 0) & (-v[2] <= 0));
+                r.in[c] = (abc | acd) & int32_t(c < count);
+            }
+            int32_t any = 0;
+            for (int c = 0; c < Row::kWidth; ++c) any |= r.in[c];
+            return any != 0;
         }
     };
 
@@ -1245,21 +1302,22 @@ struct Hider::Impl {
         points.resize(kept);
     }
 
-    // Composites a sample's visible points front to back.
-    void resolveSample(const Buffer& b, const Sample& sm, float* C, float& alpha, float* A,
+    // Composites sample k's visible points front to back.
+    void resolveSample(const Buffer& b, size_t k, float* C, float& alpha, float* A,
                        std::vector<const TransNode*>& tmp) const {
-        if (sm.trans < 0) {
+        const float opaqueZ = b.depth[k];
+        const bool shown = opaqueZ < kInf && !b.hit[k].matte;
+        if (b.trans[k] < 0) {
             // Only an opaque point (or nothing).
-            bool shown = sm.opaqueZ < kInf && !sm.opaqueMatte;
-            for (int c = 0; c < 3; ++c) C[c] = shown ? sm.C[c] : 0.0f;
+            for (int c = 0; c < 3; ++c) C[c] = shown ? b.hit[k].C[c] : 0.0f;
             alpha = shown ? 1.0f : 0.0f;
-            for (int k = 0; k < aovFloats; ++k) A[k] = shown ? b.aovPool[size_t(sm.aov + k)] : 0.0f;
+            for (int a = 0; a < aovFloats; ++a) A[a] = shown ? b.aovPool[size_t(b.hit[k].aov + a)] : 0.0f;
             return;
         }
         tmp.clear();
         float widest = 0;
-        for (int i = sm.trans; i >= 0; i = b.nodes[size_t(i)].next)
-            if (b.nodes[size_t(i)].z < sm.opaqueZ) {
+        for (int i = b.trans[k]; i >= 0; i = b.nodes[size_t(i)].next)
+            if (b.nodes[size_t(i)].z < opaqueZ) {
                 tmp.push_back(&b.nodes[size_t(i)]);
                 widest = std::max(widest, b.nodes[size_t(i)].reach);
             }
@@ -1270,116 +1328,123 @@ struct Hider::Impl {
         float T[3] = {1, 1, 1};
         C[0] = C[1] = C[2] = 0;
         alpha = 0;
-        for (int k = 0; k < aovFloats; ++k) A[k] = 0;
+        for (int a = 0; a < aovFloats; ++a) A[a] = 0;
         for (const TransNode* nd : tmp) {
             float w = (T[0] + T[1] + T[2]) / 3;
             if (!nd->matte) {
                 for (int c = 0; c < 3; ++c) C[c] += T[c] * nd->C[c];
                 alpha += w * (nd->O[0] + nd->O[1] + nd->O[2]) / 3;
-                for (int k = 0; k < aovFloats; ++k) A[k] += w * b.aovPool[size_t(nd->aov + k)];
+                for (int a = 0; a < aovFloats; ++a) A[a] += w * b.aovPool[size_t(nd->aov + a)];
             }
             for (int c = 0; c < 3; ++c) T[c] *= 1 - nd->O[c];
             if (1 - T[0] >= opt.opacityThreshold[0] && 1 - T[1] >= opt.opacityThreshold[1] &&
                 1 - T[2] >= opt.opacityThreshold[2])
                 return;
         }
-        if (sm.opaqueZ < kInf && !sm.opaqueMatte) {
+        if (shown) {
             float w = (T[0] + T[1] + T[2]) / 3;
-            for (int c = 0; c < 3; ++c) C[c] += T[c] * sm.C[c];
+            for (int c = 0; c < 3; ++c) C[c] += T[c] * b.hit[k].C[c];
             alpha += w;
-            for (int k = 0; k < aovFloats; ++k) A[k] += w * b.aovPool[size_t(sm.aov + k)];
+            for (int a = 0; a < aovFloats; ++a) A[a] += w * b.aovPool[size_t(b.hit[k].aov + a)];
         }
     }
 
-    void resolveBucket(Buffer& b) {
-        // Per sample values first (each sample once), then the filter over the pixels.
-        size_t ns = b.samples.size();
-        int per = 4 + aovFloats;
-        std::vector<float>& values = b.values;
-        values.resize(ns * size_t(per));
+    // The filter: every sample of the buffer adds its weighted value to the bucket pixels
+    // within the filter's reach (each sample resolved once), then each pixel is divided by
+    // the sum of its weights. A separable filter weighs a sample by one lookup per row
+    // and per column it reaches.
+    void filterBucket(Buffer& b) {
+        const int per = 4 + aovFloats, stride = per + 1;   // weight sum, then the values
+        const int bwid = b.bucketX1 - b.bucketX0, bhgt = b.bucketY1 - b.bucketY0;
+        b.acc.assign(size_t(bwid) * size_t(bhgt) * size_t(stride), 0.0f);
+        if (std::find(b.touched.begin(), b.touched.end(), uint8_t(1)) == b.touched.end()) return;
+        const int rx = int(std::ceil(filter.radiusX() - 0.5f)), ry = int(std::ceil(filter.radiusY() - 0.5f));
+        const bool separable = filter.separable();
+        b.weights.resize(size_t(2 * rx + 1));
+        float* wx = b.weights.data();
+        std::vector<float> value(static_cast<size_t>(per));
         std::vector<const TransNode*> tmp;
-        for (size_t p = 0; p < b.touched.size(); ++p) {
-            if (!b.touched[p]) continue;
-            for (int s = 0; s < spp; ++s) {
-                size_t i = p * size_t(spp) + size_t(s);
-                float* v = &values[i * size_t(per)];
-                resolveSample(b, b.samples[i], v, v[3], v + 4, tmp);
+        for (int j = 0; j < b.ph; ++j) {
+            const int qy = b.py0 + j;
+            const int ty0 = std::max(b.bucketY0, qy - ry), ty1 = std::min(b.bucketY1 - 1, qy + ry);
+            if (ty0 > ty1) continue;
+            for (int i = 0; i < b.pw; ++i) {
+                const int qx = b.px0 + i;
+                const int tx0 = std::max(b.bucketX0, qx - rx), tx1 = std::min(b.bucketX1 - 1, qx + rx);
+                if (tx0 > tx1) continue;
+                const size_t cell = size_t(j) * size_t(b.pw) + size_t(i);
+                const bool lit = b.touched[cell];
+                const float* xs = &b.xy[2 * cell * size_t(spp)];
+                for (int s = 0; s < spp; ++s) {
+                    const size_t k = cell * size_t(spp) + size_t(s);
+                    const float x = xs[s], y = xs[spp + s];
+                    if (lit) resolveSample(b, k, value.data(), value[3], value.data() + 4, tmp);
+                    if (separable)
+                        for (int tx = tx0; tx <= tx1; ++tx) wx[tx - tx0] = filter.weightX(x - (float(tx) + 0.5f));
+                    for (int ty = ty0; ty <= ty1; ++ty) {
+                        const float dy = y - (float(ty) + 0.5f);
+                        const float wy = separable ? filter.weightY(dy) : 1.0f;
+                        if (wy == 0) continue;
+                        float* a = &b.acc[(size_t(ty - b.bucketY0) * size_t(bwid) + size_t(tx0 - b.bucketX0)) * size_t(stride)];
+                        for (int tx = tx0; tx <= tx1; ++tx, a += stride) {
+                            const float w = separable ? wy * wx[tx - tx0] : filter.weight(x - (float(tx) + 0.5f), dy);
+                            a[0] += w;
+                            if (lit)
+                                for (int c = 0; c < per; ++c) a[1 + c] += w * value[size_t(c)];
+                        }
+                    }
+                }
             }
         }
+    }
+
+    // The pixels of the bucket: filtered colour, alpha and outputs, and the depth filter
+    // over each pixel's own samples.
+    void resolveBucket(Buffer& b) {
+        filterBucket(b);
+        const int per = 4 + aovFloats, stride = per + 1;
+        const int bwid = b.bucketX1 - b.bucketX0;
         const FrameBuffer::Channel* zc = out->find("z");
         const FrameBuffer::Channel* cc = out->find("Ci");
         const FrameBuffer::Channel* ac = out->find("a");
-        int rx = int(std::ceil(filter.radiusX() - 0.5f)), ry = int(std::ceil(filter.radiusY() - 0.5f));
-        std::vector<float> acc(static_cast<size_t>(per));
+        std::vector<const FrameBuffer::Channel*> aovChannels;
+        for (const auto& ch : aovs) aovChannels.push_back(out->find(ch.name));
         for (int py = b.bucketY0; py < b.bucketY1; ++py)
             for (int px = b.bucketX0; px < b.bucketX1; ++px) {
-                std::fill(acc.begin(), acc.end(), 0.0f);
-                float wsum = 0;
-                float cxp = float(px) + 0.5f, cyp = float(py) + 0.5f;
-                bool any = false;
-                for (int qy = py - ry; qy <= py + ry && !any; ++qy)
-                    for (int qx = px - rx; qx <= px + rx; ++qx) {
-                        int i = qx - b.px0, j = qy - b.py0;
-                        if (i >= 0 && j >= 0 && i < b.pw && j < b.ph && b.touched[size_t(j) * size_t(b.pw) + size_t(i)]) {
-                            any = true;
-                            break;
-                        }
-                    }
-                // Nothing visible under the filter: the pixel is empty (the weights would
-                // only multiply zeros).
-                for (int qy = py - ry; qy <= py + ry && any; ++qy)
-                    for (int qx = px - rx; qx <= px + rx; ++qx) {
-                        int i = qx - b.px0, j = qy - b.py0;
-                        if (i < 0 || j < 0 || i >= b.pw || j >= b.ph) continue;
-                        size_t cell = size_t(j) * size_t(b.pw) + size_t(i);
-                        size_t base = cell * size_t(spp);
-                        bool lit = b.touched[cell];
-                        for (int s = 0; s < spp; ++s) {
-                            const Sample& sm = b.samples[base + size_t(s)];
-                            float w = filter.weight(sm.x - cxp, sm.y - cyp);
-                            if (w == 0) continue;
-                            wsum += w;
-                            if (!lit) continue;
-                            const float* v = &values[(base + size_t(s)) * size_t(per)];
-                            for (int k = 0; k < per; ++k) acc[size_t(k)] += w * v[k];
-                        }
-                    }
+                const float* a = &b.acc[(size_t(py - b.bucketY0) * size_t(bwid) + size_t(px - b.bucketX0)) * size_t(stride)];
                 float* o = out->pixel(px, py);
-                float inv = wsum != 0 ? 1.0f / wsum : 0.0f;
-                for (int c = 0; c < 3; ++c) o[cc->offset + c] = acc[size_t(c)] * inv;
-                o[ac->offset] = acc[3] * inv;
-                for (const auto& ch : aovs)
-                    for (int c = 0; c < ch.components; ++c)
-                        o[out->find(ch.name)->offset + c] = acc[size_t(4 + ch.offset + c)] * inv;
+                float inv = a[0] != 0 ? 1.0f / a[0] : 0.0f;
+                for (int c = 0; c < 3; ++c) o[cc->offset + c] = a[1 + c] * inv;
+                o[ac->offset] = a[4] * inv;
+                for (size_t n = 0; n < aovs.size(); ++n)
+                    for (int c = 0; c < aovs[n].components; ++c)
+                        o[aovChannels[n]->offset + c] = a[5 + aovs[n].offset + c] * inv;
                 // Depth: the depth filter over this pixel's own samples.
-                size_t base = (size_t(py - b.py0) * size_t(b.pw) + size_t(px - b.px0)) * size_t(spp);
+                const size_t base = (size_t(py - b.py0) * size_t(b.pw) + size_t(px - b.px0)) * size_t(spp);
+                const float* d = &b.depth[base];
                 float z;
                 if (opt.depthFilter == "max") {
                     z = 0;
-                    for (int s = 0; s < spp; ++s) z = std::max(z, b.samples[base + size_t(s)].opaqueZ);
+                    for (int s = 0; s < spp; ++s) z = std::max(z, d[s]);
                 } else if (opt.depthFilter == "average") {
                     double sum = 0;
                     int cnt = 0;
-                    for (int s = 0; s < spp; ++s) {
-                        float d = b.samples[base + size_t(s)].opaqueZ;
-                        if (d < kInf) sum += d, ++cnt;
-                    }
+                    for (int s = 0; s < spp; ++s)
+                        if (d[s] < kInf) sum += d[s], ++cnt;
                     z = cnt ? float(sum / cnt) : kInf;
-                } else if (opt.depthFilter == "midpoint") {
+                } else if (midpoint) {
                     z = kInf;
                     for (int s = 0; s < spp; ++s) {
-                        const Sample& sm = b.samples[base + size_t(s)];
-                        float d = sm.secondZ < kInf ? 0.5f * (sm.opaqueZ + sm.secondZ) : sm.opaqueZ;
-                        z = std::min(z, d);
+                        float behind = b.second[base + size_t(s)];
+                        z = std::min(z, behind < kInf ? 0.5f * (d[s] + behind) : d[s]);
                     }
                 } else {
                     z = kInf;
-                    for (int s = 0; s < spp; ++s) z = std::min(z, b.samples[base + size_t(s)].opaqueZ);
+                    for (int s = 0; s < spp; ++s) z = std::min(z, d[s]);
                 }
                 o[zc->offset] = z < kInf ? z : std::numeric_limits<float>::max();
             }
     }
-
     void processBucket(int bx, int by) {
         BucketState& bs = *buckets[size_t(by * nbx + bx)];
         auto& slot = buffers.local();
@@ -1477,6 +1542,7 @@ bool Hider::render(FrameBuffer& out, void (*progress)(int, void*), void* user) {
     im.farZ = cam.farClip;
     im.eyeZ = cam.perspective ? std::min(im.nearZ, 1e-4f) : -kInf;
     im.motion = cam.shutter[1] > cam.shutter[0];
+    im.midpoint = im.opt.depthFilter == "midpoint";
 
     // The frame buffer: Ci, a, z, then the output variables the displays ask for.
     out = FrameBuffer();
