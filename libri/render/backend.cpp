@@ -14,6 +14,8 @@
 #include "libri/render/scene_prims.h"
 #include "libri/state/procedural.h"
 
+#include <tbb/global_control.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -612,6 +614,11 @@ void ReyesBackend::worldEnd() {
     if (!scene_) return;
     for (const auto& [name, count] : unsupported_)
         if (count > 1) diags_.warning({}, name + ": " + std::to_string(count) + " primitives were skipped");
+    // The thread limit holds for the whole frame: rendering, the imager and the displays.
+    std::unique_ptr<tbb::global_control> limit;
+    if (scene_->options.threads > 0)
+        limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                      size_t(scene_->options.threads));
     Hider hider(*scene_, *shading_, diags_);
     FrameBuffer fb;
     struct Progress {

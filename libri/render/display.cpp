@@ -4,6 +4,10 @@
 #include "libri/render/image_module.h"
 #include "libshade/vm/vm_pvt.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+
 
 #include <algorithm>
 #include <cmath>
@@ -280,23 +284,23 @@ bool writeDisplays(const FrameBuffer& fb, const Camera& camera, const RenderOpti
         if (driver == "zfile" || driver == "shadow" || (ext == "exr" && d.mode == "z")) format = ImageData::Type::Float;
         int w = fb.width, h = fb.height;
         std::vector<float> pixels(size_t(w) * size_t(h) * size_t(nc));
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                const float* src = shown->pixel(fb.x0 + x, fb.y0 + y);
-                float* dst = &pixels[(size_t(y) * size_t(w) + size_t(x)) * size_t(nc)];
-                for (int c = 0; c < nc; ++c) {
-                    const auto& [ch, k] = picks[size_t(c)];
-                    float v = src[ch->offset + k];
-                    if (quantize) {
-                        // round(v * one + dither * (random in [-1, 1))), clamped.
-                        float r = ditherNoise(fb.x0 + x, fb.y0 + y, c);
-                        float q = std::round(v * one + dither * (2 * r - 1));
-                        q = clampf(q, qmin, qmax);
-                        v = q;   // ImageData takes integer types as 0..255 or 0..65535
+        std::vector<int> offsets;   // of the picked values in a frame buffer pixel
+        for (const auto& [ch, k] : picks) offsets.push_back(ch->offset + k);
+        tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+            for (int y = rows.begin(); y < rows.end(); ++y) {
+                const float* src = shown->pixel(fb.x0, fb.y0 + y);
+                float* dst = &pixels[size_t(y) * size_t(w) * size_t(nc)];
+                for (int x = 0; x < w; ++x, src += fb.stride, dst += nc)
+                    for (int c = 0; c < nc; ++c) {
+                        float v = src[offsets[size_t(c)]];
+                        // round(v * one + dither * (random in [-1, 1))), clamped; ImageData
+                        // takes integer types as 0..255 or 0..65535.
+                        if (quantize)
+                            v = roundClamped(v * one + dither * (2 * ditherNoise(fb.x0 + x, fb.y0 + y, c) - 1), qmin, qmax);
+                        dst[c] = v;
                     }
-                    dst[c] = v;
-                }
             }
+        });
         ImageData im;
         im.width = w, im.height = h;
         im.channels = names;

@@ -243,7 +243,11 @@ struct Hider::Impl {
         uint64_t hits = 0;               // samples that took a visible point
         std::vector<uint8_t> touched;    // per pixel: some sample has a visible point
         std::vector<float> acc;          // filtered sums per bucket pixel (scratch)
-        std::vector<float> weights;      // filter weights of one sample (scratch)
+        std::vector<float> wsum;         // their filter weights (scratch)
+        std::vector<uint8_t> needed;     // per pixel: its samples are filtered (scratch)
+        std::vector<float> values;       // per pixel: its samples' resolved values (scratch)
+        std::vector<float> lanes;        // one pixel's sums, per sample (scratch)
+        std::vector<float> weights;      // per pixel: its samples' filter weights (scratch)
         std::vector<TransNode> nodes;
         std::vector<float> aovPool;
         int bucketX0, bucketX1, bucketY0, bucketY1;   // the bucket's own pixels
@@ -1349,60 +1353,118 @@ struct Hider::Impl {
         }
     }
 
-    // The filter: every sample of the buffer adds its weighted value to the bucket pixels
-    // within the filter's reach (each sample resolved once), then each pixel is divided by
-    // the sum of its weights. A separable filter weighs a sample by one lookup per row
-    // and per column it reaches.
+    // The filter, in two passes over the buffer. First every sample that matters (one
+    // that saw something, or one under the filter of a pixel that did) is resolved once
+    // and weighed for each pixel it can reach: by its column and row weights for a
+    // separable filter, else by the 2-D weight of each pixel. The arrays hold a cell's
+    // samples side by side (value c of sample s at [c][s]), so the second pass, each
+    // bucket pixel summing the cells around it, runs down a cell's samples in lanes.
+    // Pixels with nothing visible under the filter stay empty.
     void filterBucket(Buffer& b) {
-        const int per = 4 + aovFloats, stride = per + 1;   // weight sum, then the values
+        const int per = 4 + aovFloats;
         const int bwid = b.bucketX1 - b.bucketX0, bhgt = b.bucketY1 - b.bucketY0;
-        b.acc.assign(size_t(bwid) * size_t(bhgt) * size_t(stride), 0.0f);
+        b.acc.assign(size_t(bwid) * size_t(bhgt) * size_t(per), 0.0f);
+        b.wsum.assign(size_t(bwid) * size_t(bhgt), 0.0f);
         if (std::find(b.touched.begin(), b.touched.end(), uint8_t(1)) == b.touched.end()) return;
-        const int rx = int(std::ceil(filter.radiusX() - 0.5f)), ry = int(std::ceil(filter.radiusY() - 0.5f));
+        const int rx = margin, ry = margin;   // the reach in pixels (the buffer's margin)
+        const int nX = 2 * rx + 1, nY = 2 * ry + 1;
         const bool separable = filter.separable();
-        b.weights.resize(size_t(2 * rx + 1));
-        float* wx = b.weights.data();
+        const int perCell = separable ? nX + nY : nX * nY;   // weight rows of spp floats
+        const size_t cells = size_t(b.pw) * size_t(b.ph), n = size_t(spp);
+        auto touched = [&](int i, int j) { return b.touched[size_t(j) * size_t(b.pw) + size_t(i)] != 0; };
+        // Which cells matter: a cell with a visible point, or one within the filter of a
+        // bucket pixel with one.
+        b.needed.assign(cells, 0);
+        for (int j = margin; j < margin + bhgt; ++j)
+            for (int i = margin; i < margin + bwid; ++i) {
+                bool any = false;
+                for (int v = j - ry; v <= j + ry && !any; ++v)
+                    for (int u = i - rx; u <= i + rx && !any; ++u) any = touched(u, v);
+                if (!any) continue;
+                for (int v = j - ry; v <= j + ry; ++v)
+                    for (int u = i - rx; u <= i + rx; ++u) b.needed[size_t(v) * size_t(b.pw) + size_t(u)] = 1;
+            }
+        b.weights.resize(cells * size_t(perCell) * n);
+        b.values.resize(cells * size_t(per) * n);
         std::vector<float> value(static_cast<size_t>(per));
         std::vector<const TransNode*> tmp;
-        for (int j = 0; j < b.ph; ++j) {
-            const int qy = b.py0 + j;
-            const int ty0 = std::max(b.bucketY0, qy - ry), ty1 = std::min(b.bucketY1 - 1, qy + ry);
-            if (ty0 > ty1) continue;
+        for (int j = 0; j < b.ph; ++j)
             for (int i = 0; i < b.pw; ++i) {
-                const int qx = b.px0 + i;
-                const int tx0 = std::max(b.bucketX0, qx - rx), tx1 = std::min(b.bucketX1 - 1, qx + rx);
-                if (tx0 > tx1) continue;
                 const size_t cell = size_t(j) * size_t(b.pw) + size_t(i);
-                const bool lit = b.touched[cell];
-                const float* xs = &b.xy[2 * cell * size_t(spp)];
+                if (!b.needed[cell]) continue;
+                const float* xs = &b.xy[2 * cell * n];
+                float* W = &b.weights[cell * size_t(perCell) * n];
+                // Pixel (i - rx + d) of the buffer is weight row d of the cell.
+                const float cx = float(b.px0 + i - rx) + 0.5f, cy = float(b.py0 + j - ry) + 0.5f;
                 for (int s = 0; s < spp; ++s) {
-                    const size_t k = cell * size_t(spp) + size_t(s);
                     const float x = xs[s], y = xs[spp + s];
-                    if (lit) resolveSample(b, k, value.data(), value[3], value.data() + 4, tmp);
-                    if (separable)
-                        for (int tx = tx0; tx <= tx1; ++tx) wx[tx - tx0] = filter.weightX(x - (float(tx) + 0.5f));
-                    for (int ty = ty0; ty <= ty1; ++ty) {
-                        const float dy = y - (float(ty) + 0.5f);
-                        const float wy = separable ? filter.weightY(dy) : 1.0f;
-                        if (wy == 0) continue;
-                        float* a = &b.acc[(size_t(ty - b.bucketY0) * size_t(bwid) + size_t(tx0 - b.bucketX0)) * size_t(stride)];
-                        for (int tx = tx0; tx <= tx1; ++tx, a += stride) {
-                            const float w = separable ? wy * wx[tx - tx0] : filter.weight(x - (float(tx) + 0.5f), dy);
-                            a[0] += w;
-                            if (lit)
-                                for (int c = 0; c < per; ++c) a[1 + c] += w * value[size_t(c)];
-                        }
+                    if (separable) {
+                        for (int d = 0; d < nX; ++d) W[size_t(d) * n + size_t(s)] = filter.weightX(x - (cx + float(d)));
+                        for (int d = 0; d < nY; ++d) W[size_t(nX + d) * n + size_t(s)] = filter.weightY(y - (cy + float(d)));
+                    } else {
+                        for (int dy = 0; dy < nY; ++dy)
+                            for (int dx = 0; dx < nX; ++dx)
+                                W[size_t(dy * nX + dx) * n + size_t(s)] = filter.weight(x - (cx + float(dx)), y - (cy + float(dy)));
                     }
                 }
+                if (!b.touched[cell]) continue;
+                float* V = &b.values[cell * size_t(per) * n];
+                for (int s = 0; s < spp; ++s) {
+                    resolveSample(b, cell * n + size_t(s), value.data(), value[3], value.data() + 4, tmp);
+                    for (int c = 0; c < per; ++c) V[size_t(c) * n + size_t(s)] = value[size_t(c)];
+                }
             }
-        }
+        // Per pixel, lane s sums sample s of every cell around it; the lanes are added last.
+        b.lanes.resize(size_t(per + 2) * n);
+        float* w = b.lanes.data();
+        float* lw = w + n;
+        float* la = lw + n;
+        for (int j = margin; j < margin + bhgt; ++j)
+            for (int i = margin; i < margin + bwid; ++i) {
+                if (!b.needed[size_t(j) * size_t(b.pw) + size_t(i)]) continue;
+                bool any = false;
+                std::fill(lw, lw + size_t(per + 1) * n, 0.0f);
+                for (int v = j - ry; v <= j + ry; ++v)
+                    for (int u = i - rx; u <= i + rx; ++u) {
+                        const size_t cell = size_t(v) * size_t(b.pw) + size_t(u);
+                        const float* W = &b.weights[cell * size_t(perCell) * n];
+                        const int dx = i - u + rx, dy = j - v + ry;   // this pixel's weight rows
+                        if (separable) {
+                            const float* wx = W + size_t(dx) * n;
+                            const float* wy = W + size_t(nX + dy) * n;
+                            for (size_t s = 0; s < n; ++s) w[s] = wx[s] * wy[s];
+                        } else {
+                            const float* w2 = W + size_t(dy * nX + dx) * n;
+                            for (size_t s = 0; s < n; ++s) w[s] = w2[s];
+                        }
+                        for (size_t s = 0; s < n; ++s) lw[s] += w[s];
+                        if (!b.touched[cell]) continue;
+                        any = true;
+                        const float* V = &b.values[cell * size_t(per) * n];
+                        for (int c = 0; c < per; ++c) {
+                            float* lc = la + size_t(c) * n;
+                            const float* vc = V + size_t(c) * n;
+                            for (size_t s = 0; s < n; ++s) lc[s] += w[s] * vc[s];
+                        }
+                    }
+                if (!any) continue;
+                const size_t at = size_t(j - margin) * size_t(bwid) + size_t(i - margin);
+                float sum = 0;
+                for (size_t s = 0; s < n; ++s) sum += lw[s];
+                b.wsum[at] = sum;
+                for (int c = 0; c < per; ++c) {
+                    float t = 0;
+                    for (size_t s = 0; s < n; ++s) t += la[size_t(c) * n + s];
+                    b.acc[at * size_t(per) + size_t(c)] = t;
+                }
+            }
     }
 
     // The pixels of the bucket: filtered colour, alpha and outputs, and the depth filter
     // over each pixel's own samples.
     void resolveBucket(Buffer& b) {
         filterBucket(b);
-        const int per = 4 + aovFloats, stride = per + 1;
+        const int per = 4 + aovFloats;
         const int bwid = b.bucketX1 - b.bucketX0;
         const FrameBuffer::Channel* zc = out->find("z");
         const FrameBuffer::Channel* cc = out->find("Ci");
@@ -1411,14 +1473,15 @@ struct Hider::Impl {
         for (const auto& ch : aovs) aovChannels.push_back(out->find(ch.name));
         for (int py = b.bucketY0; py < b.bucketY1; ++py)
             for (int px = b.bucketX0; px < b.bucketX1; ++px) {
-                const float* a = &b.acc[(size_t(py - b.bucketY0) * size_t(bwid) + size_t(px - b.bucketX0)) * size_t(stride)];
+                const size_t at = size_t(py - b.bucketY0) * size_t(bwid) + size_t(px - b.bucketX0);
+                const float* a = &b.acc[at * size_t(per)];
                 float* o = out->pixel(px, py);
-                float inv = a[0] != 0 ? 1.0f / a[0] : 0.0f;
-                for (int c = 0; c < 3; ++c) o[cc->offset + c] = a[1 + c] * inv;
-                o[ac->offset] = a[4] * inv;
+                float inv = b.wsum[at] != 0 ? 1.0f / b.wsum[at] : 0.0f;
+                for (int c = 0; c < 3; ++c) o[cc->offset + c] = a[c] * inv;
+                o[ac->offset] = a[3] * inv;
                 for (size_t n = 0; n < aovs.size(); ++n)
                     for (int c = 0; c < aovs[n].components; ++c)
-                        o[aovChannels[n]->offset + c] = a[5 + aovs[n].offset + c] * inv;
+                        o[aovChannels[n]->offset + c] = a[4 + aovs[n].offset + c] * inv;
                 // Depth: the depth filter over this pixel's own samples.
                 const size_t base = (size_t(py - b.py0) * size_t(b.pw) + size_t(px - b.px0)) * size_t(spp);
                 const float* d = &b.depth[base];

@@ -1,8 +1,13 @@
 #include "libri/render/tiff.h"
 
+#include "libshade/base/math.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <zlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -88,41 +93,51 @@ bool writeTiff(const TiffImage& im, const std::string& path, std::string& error)
     const uint8_t header[8] = {'I', 'I', 42, 0, 0, 0, 0, 0};
     write(header, 8);
 
+    // Strips are converted (and compressed) in parallel, then written in order.
+    std::vector<std::vector<uint8_t>> packedStrips(static_cast<size_t>(strips));
+    std::atomic<bool> compressed{true};
+    tbb::parallel_for(tbb::blocked_range<int>(0, strips), [&](const tbb::blocked_range<int>& range) {
+        std::vector<uint8_t> raw(rowBytes * size_t(rowsPerStrip));
+        for (int s = range.begin(); s < range.end(); ++s) {
+            int y0 = s * rowsPerStrip, rows = std::min(rowsPerStrip, im.height - y0);
+            size_t values = size_t(rows) * size_t(im.width) * size_t(im.channels);
+            const float* src = im.pixels + size_t(y0) * size_t(im.width) * size_t(im.channels);
+            for (size_t i = 0; i < values; ++i) {
+                float v = src[i];
+                if (im.type == TiffImage::Type::UInt8) {
+                    raw[i] = uint8_t(roundClamped(v, 0.0f, 255.0f));
+                } else if (im.type == TiffImage::Type::UInt16) {
+                    uint16_t q = uint16_t(roundClamped(v, 0.0f, 65535.0f));
+                    std::memcpy(&raw[2 * i], &q, 2);
+                } else {
+                    std::memcpy(&raw[4 * i], &v, 4);
+                }
+            }
+            size_t n = values * size_t(bytesPerSample);
+            std::vector<uint8_t>& out = packedStrips[size_t(s)];
+            if (!im.compress) {
+                out.assign(raw.begin(), raw.begin() + std::ptrdiff_t(n));
+                continue;
+            }
+            out.resize(compressBound(uLong(n)));
+            uLongf len = uLongf(out.size());
+            if (compress2(out.data(), &len, raw.data(), uLong(n), 4) != Z_OK) compressed = false;
+            out.resize(len);
+        }
+    });
+    if (!compressed) {
+        error = "compression failed";
+        return false;
+    }
     std::vector<uint32_t> offsets, counts;
-    std::vector<uint8_t> raw(rowBytes * size_t(rowsPerStrip));
-    std::vector<uint8_t> packed(im.compress ? compressBound(uLong(raw.size())) : 0);
-    for (int s = 0; s < strips; ++s) {
-        int y0 = s * rowsPerStrip, rows = std::min(rowsPerStrip, im.height - y0);
-        size_t values = size_t(rows) * size_t(im.width) * size_t(im.channels);
-        const float* src = im.pixels + size_t(y0) * size_t(im.width) * size_t(im.channels);
-        for (size_t i = 0; i < values; ++i) {
-            float v = src[i];
-            if (im.type == TiffImage::Type::UInt8) {
-                raw[i] = uint8_t(std::clamp(std::nearbyint(v), 0.0f, 255.0f));
-            } else if (im.type == TiffImage::Type::UInt16) {
-                uint16_t q = uint16_t(std::clamp(std::nearbyint(v), 0.0f, 65535.0f));
-                std::memcpy(&raw[2 * i], &q, 2);
-            } else {
-                std::memcpy(&raw[4 * i], &v, 4);
-            }
-        }
-        size_t n = values * size_t(bytesPerSample);
-        const uint8_t* out = raw.data();
-        if (im.compress) {
-            uLongf len = uLongf(packed.size());
-            if (compress2(packed.data(), &len, raw.data(), uLong(n), 4) != Z_OK) {
-                error = "compression failed";
-                return false;
-            }
-            n = len, out = packed.data();
-        }
-        if (at + n > UINT32_MAX) {
+    for (const std::vector<uint8_t>& strip : packedStrips) {
+        if (at + strip.size() > UINT32_MAX) {
             error = "the image is too large for a TIFF file (4 GB)";
             return false;
         }
-        offsets.push_back(uint32_t(at)), counts.push_back(uint32_t(n));
-        write(out, n);
-        at += n;
+        offsets.push_back(uint32_t(at)), counts.push_back(uint32_t(strip.size()));
+        write(strip.data(), strip.size());
+        at += strip.size();
     }
 
     // The directory, in ascending tag order.

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 namespace ribbon {
 
@@ -16,6 +17,17 @@ constexpr float kPi = 3.14159265358979323846f;
 inline float radians(float degrees) { return degrees * (kPi / 180.0f); }
 inline float degrees(float radians) { return radians * (180.0f / kPi); }
 inline float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+// x rounded to the nearest integer (halves away from zero) and clamped to the integers
+// [lo, hi]; NaN gives lo. Without a call into libm (the baseline x86-64 has no rounding
+// instruction), for quantising pixels.
+inline float roundClamped(float x, float lo, float hi) {
+    if (!(x > lo)) return lo;
+    if (x >= hi) return hi;
+    float a = x < 0 ? -x : x;
+    float r = float(int64_t(a));
+    if (a - r >= 0.5f) r += 1;
+    return x < 0 ? -r : r;
+}
 inline float lerpf(float a, float b, float t) { return a + (b - a) * t; }
 
 struct Vec3 {

@@ -89,14 +89,6 @@ void Arena::reset() {
     current_ = 0;
 }
 
-uint64_t vm::hash64(uint64_t x) {
-    // splitmix64 finaliser
-    x += 0x9e3779b97f4a7c15ull;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
-}
-
 BatchState::~BatchState() = default;
 
 // ShadingContext -------------------------------------------------------------------------
