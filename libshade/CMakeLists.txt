@@ -37,6 +37,10 @@ ribbon_add_library(ribbon_shade LAYER libshade FORBID libgeom libri
     vm/ops_texture.cpp
     vm/shading.cpp
     vm/shading_system.cpp)
+# The noise has an AVX-512 form beside the portable one and both must give the same bits:
+# GCC fuses a * b + c into one FMA where the target has it (C++ is not ISO C to GCC here),
+# which would round the AVX-512 form differently.
+set_source_files_properties(vm/ops_noise.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(ribbon_shade PUBLIC Threads::Threads ${CMAKE_DL_LIBS} PRIVATE mcpp::mcpp)
 
 ribbon_add_gtest(libshade_test LABELS unit

@@ -10,6 +10,10 @@
 // images with noise differ from PRMan's in detail, not in character.
 #include "libshade/vm/vm_pvt.h"
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace ribbon::vm {
 
 namespace {
@@ -38,8 +42,9 @@ const Tables& tables() {
 
 // floor() as an integer without a library call (SSE2 has no rounding instruction).
 // Coordinates beyond +-2^30 (and NaN) are taken as 0: noise there has no meaning.
+// A select, not a branch, so the batched loops vectorise.
 inline int lattice(float& x) {
-    if (!(x > -1073741824.0f && x < 1073741824.0f)) x = 0;
+    x = (x > -1073741824.0f) & (x < 1073741824.0f) ? x : 0.0f;
     int i = int(x);
     i -= x < float(i);
     x -= float(i);
@@ -123,10 +128,18 @@ template <bool Periodic> float signed3(const uint8_t* P, float x, float y, float
                        lerp(v, lerp(u, n001, n101), lerp(u, n011, n111)));
 }
 
-// signed3<false> of `count` points at once, the same values: the lattice, fractions and
-// fades in loops over a block of points, the table look-ups point by point, then the
-// gradients and blends again over the block.
-void signed3Many(const uint8_t* P, const float* xs, const float* ys, const float* zs, int count, float* out) {
+// signed3<false> of `count` points at once, for `ntables` permutations (one per result
+// component), the same values. Two forms, chosen once at run time (the build targets
+// any x86-64): with AVX-512 VBMI a block of 16 points is one vector per coordinate and
+// the 14 permutation look-ups per point and table are byte permutes of the 256-entry
+// table held in four registers; elsewhere, loops over blocks of 16 points. Both form
+// the same floating-point operations in the same order as signed3, and this file is
+// compiled with -ffp-contract=off (libshade/CMakeLists.txt: no fused multiply-adds), so
+// every form gives the same bits.
+constexpr int kMaxTables = 3;
+
+void signed3ManyPortable(const uint8_t* const* tables, int ntables, const float* xs, const float* ys,
+                         const float* zs, int count, float* const* outs) {
     constexpr int B = 16;
     for (int start = 0; start < count; start += B) {
         const int m = std::min(B, count - start);
@@ -137,25 +150,159 @@ void signed3Many(const uint8_t* P, const float* xs, const float* ys, const float
             ix[k] = lattice(x[k]), iy[k] = lattice(y[k]), iz[k] = lattice(z[k]);
             u[k] = fade(x[k]), v[k] = fade(y[k]), w[k] = fade(z[k]);
         }
-        int h[8][B];
-        for (int k = 0; k < m; ++k) {
-            int x0 = ix[k] & 255, x1 = (ix[k] + 1) & 255, y0 = iy[k] & 255, y1 = (iy[k] + 1) & 255;
-            int z0 = iz[k] & 255, z1 = (iz[k] + 1) & 255;
-            int a0 = P[x0], a1 = P[x1];
-            int b00 = P[a0 + y0], b10 = P[a1 + y0], b01 = P[a0 + y1], b11 = P[a1 + y1];
-            h[0][k] = P[b00 + z0], h[1][k] = P[b10 + z0], h[2][k] = P[b01 + z0], h[3][k] = P[b11 + z0];
-            h[4][k] = P[b00 + z1], h[5][k] = P[b10 + z1], h[6][k] = P[b01 + z1], h[7][k] = P[b11 + z1];
-        }
-        for (int k = 0; k < m; ++k) {
-            float X = x[k], Y = y[k], Z = z[k];
-            float n000 = grad3(h[0][k], X, Y, Z), n100 = grad3(h[1][k], X - 1, Y, Z);
-            float n010 = grad3(h[2][k], X, Y - 1, Z), n110 = grad3(h[3][k], X - 1, Y - 1, Z);
-            float n001 = grad3(h[4][k], X, Y, Z - 1), n101 = grad3(h[5][k], X - 1, Y, Z - 1);
-            float n011 = grad3(h[6][k], X, Y - 1, Z - 1), n111 = grad3(h[7][k], X - 1, Y - 1, Z - 1);
-            out[start + k] = 0.9f * lerp(w[k], lerp(v[k], lerp(u[k], n000, n100), lerp(u[k], n010, n110)),
-                                         lerp(v[k], lerp(u[k], n001, n101), lerp(u[k], n011, n111)));
+        for (int t = 0; t < ntables; ++t) {
+            const uint8_t* P = tables[t];
+            int h[8][B];
+            for (int k = 0; k < m; ++k) {
+                int x0 = ix[k] & 255, x1 = (ix[k] + 1) & 255, y0 = iy[k] & 255, y1 = (iy[k] + 1) & 255;
+                int z0 = iz[k] & 255, z1 = (iz[k] + 1) & 255;
+                int a0 = P[x0], a1 = P[x1];
+                int b00 = P[a0 + y0], b10 = P[a1 + y0], b01 = P[a0 + y1], b11 = P[a1 + y1];
+                h[0][k] = P[b00 + z0], h[1][k] = P[b10 + z0], h[2][k] = P[b01 + z0], h[3][k] = P[b11 + z0];
+                h[4][k] = P[b00 + z1], h[5][k] = P[b10 + z1], h[6][k] = P[b01 + z1], h[7][k] = P[b11 + z1];
+            }
+            float* out = outs[t] + start;
+            for (int k = 0; k < m; ++k) {
+                float X = x[k], Y = y[k], Z = z[k];
+                float n000 = grad3(h[0][k], X, Y, Z), n100 = grad3(h[1][k], X - 1, Y, Z);
+                float n010 = grad3(h[2][k], X, Y - 1, Z), n110 = grad3(h[3][k], X - 1, Y - 1, Z);
+                float n001 = grad3(h[4][k], X, Y, Z - 1), n101 = grad3(h[5][k], X - 1, Y, Z - 1);
+                float n011 = grad3(h[6][k], X, Y - 1, Z - 1), n111 = grad3(h[7][k], X - 1, Y - 1, Z - 1);
+                out[k] = 0.9f * lerp(w[k], lerp(v[k], lerp(u[k], n000, n100), lerp(u[k], n010, n110)),
+                                     lerp(v[k], lerp(u[k], n001, n101), lerp(u[k], n011, n111)));
+            }
         }
     }
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define RIBBON_NOISE_VBMI 1
+#define RIBBON_VBMI __attribute__((target("avx512f,avx512bw,avx512vl,avx512vbmi")))
+// GCC 12's AVX-512 headers start some conversions from _mm512_undefined and then warn
+// about it where they are inlined.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+// The 256-entry table as four 64-byte registers.
+struct ByteTable {
+    __m512i q[4];
+};
+
+// P[i & 255] for each of the 64 bytes of `i`: bits 0-6 pick a byte of a 128-byte half,
+// bit 7 the half.
+RIBBON_VBMI inline __m512i lookup(const ByteTable& T, __m512i i) {
+    __m512i lo = _mm512_permutex2var_epi8(T.q[0], i, T.q[1]);
+    __m512i hi = _mm512_permutex2var_epi8(T.q[2], i, T.q[3]);
+    return _mm512_mask_blend_epi8(_mm512_movepi8_mask(i), lo, hi);
+}
+
+// Lattice and fraction of 16 coordinates, as lattice(): out-of-range and NaN taken as 0.
+RIBBON_VBMI inline __m512i lattice16(__m512& x) {
+    const __m512 lim = _mm512_set1_ps(1073741824.0f);
+    __mmask16 ok = _mm512_cmp_ps_mask(x, _mm512_sub_ps(_mm512_setzero_ps(), lim), _CMP_GT_OQ) &
+                   _mm512_cmp_ps_mask(x, lim, _CMP_LT_OQ);
+    x = _mm512_maskz_mov_ps(ok, x);
+    __m512i i = _mm512_cvttps_epi32(x);
+    __mmask16 below = _mm512_cmp_ps_mask(x, _mm512_cvtepi32_ps(i), _CMP_LT_OQ);
+    i = _mm512_mask_sub_epi32(i, below, i, _mm512_set1_epi32(1));
+    x = _mm512_sub_ps(x, _mm512_cvtepi32_ps(i));
+    return i;
+}
+
+RIBBON_VBMI inline __m512 fade16(__m512 t) {
+    __m512 t3 = _mm512_mul_ps(_mm512_mul_ps(t, t), t);
+    __m512 p = _mm512_sub_ps(_mm512_mul_ps(t, _mm512_set1_ps(6.0f)), _mm512_set1_ps(15.0f));
+    return _mm512_mul_ps(t3, _mm512_add_ps(_mm512_mul_ps(t, p), _mm512_set1_ps(10.0f)));
+}
+
+RIBBON_VBMI inline __m512 lerp16(__m512 t, __m512 a, __m512 b) {
+    return _mm512_add_ps(a, _mm512_mul_ps(t, _mm512_sub_ps(b, a)));
+}
+
+RIBBON_VBMI inline __m512 negateWhere(__mmask16 k, __m512 a) {
+    __m512i bits = _mm512_castps_si512(a);
+    return _mm512_castsi512_ps(_mm512_mask_xor_epi32(bits, k, bits, _mm512_set1_epi32(int(0x80000000u))));
+}
+
+// grad3 of 4 corners at once: the hashes of corner j in bytes 16j..16j+15 of `h`,
+// the corner's x offsets in `x[j]` etc.
+struct GradMasks {
+    uint64_t hiA, hiB, bx, negA, negB;
+    RIBBON_VBMI explicit GradMasks(__m512i h) {
+        hiA = _mm512_test_epi8_mask(h, _mm512_set1_epi8(8));     // h & 15 >= 8: a is y
+        hiB = _mm512_test_epi8_mask(h, _mm512_set1_epi8(12));    // h & 15 >= 4: b is not y
+        bx = _mm512_cmpeq_epi8_mask(_mm512_and_si512(h, _mm512_set1_epi8(13)), _mm512_set1_epi8(12));  // 12, 14
+        negA = _mm512_test_epi8_mask(h, _mm512_set1_epi8(1));
+        negB = _mm512_test_epi8_mask(h, _mm512_set1_epi8(2));
+    }
+    RIBBON_VBMI __m512 grad(int j, __m512 x, __m512 y, __m512 z) const {
+        auto part = [j](uint64_t m) { return __mmask16(m >> (16 * j)); };
+        __m512 a = _mm512_mask_blend_ps(part(hiA), x, y);
+        __m512 b = _mm512_mask_blend_ps(part(hiB), y, _mm512_mask_blend_ps(part(bx), z, x));
+        return _mm512_add_ps(negateWhere(part(negA), a), negateWhere(part(negB), b));
+    }
+};
+
+RIBBON_VBMI void signed3ManyVbmi(const uint8_t* const* tables, int ntables, const float* xs, const float* ys,
+                                 const float* zs, int count, float* const* outs) {
+    ByteTable T[kMaxTables];
+    for (int t = 0; t < ntables; ++t)
+        for (int q = 0; q < 4; ++q) T[t].q[q] = _mm512_loadu_si512(tables[t] + 64 * q);
+    const __m512 one = _mm512_set1_ps(1.0f);
+    const __m128i one8 = _mm_set1_epi8(1);
+    for (int start = 0; start < count; start += 16) {
+        const int m = std::min(16, count - start);
+        const __mmask16 live = __mmask16((1u << m) - 1u);
+        __m512 x = _mm512_maskz_loadu_ps(live, xs + start);
+        __m512 y = _mm512_maskz_loadu_ps(live, ys + start);
+        __m512 z = _mm512_maskz_loadu_ps(live, zs + start);
+        __m128i x0 = _mm512_cvtepi32_epi8(lattice16(x)), y0 = _mm512_cvtepi32_epi8(lattice16(y));
+        __m128i z0 = _mm512_cvtepi32_epi8(lattice16(z));
+        __m128i x1 = _mm_add_epi8(x0, one8), y1 = _mm_add_epi8(y0, one8), z1 = _mm_add_epi8(z0, one8);
+        const __m512 u = fade16(x), v = fade16(y), w = fade16(z);
+        const __m512 xm = _mm512_sub_ps(x, one), ym = _mm512_sub_ps(y, one), zm = _mm512_sub_ps(z, one);
+        // Bytes as four 16-point lanes: [x0 x1 x0 x1] and [y0 y0 y1 y1].
+        const __m256i xx = _mm256_inserti128_si256(_mm256_castsi128_si256(x0), x1, 1);
+        const __m512i xIdx = _mm512_inserti64x4(_mm512_castsi256_si512(xx), xx, 1);
+        const __m512i yAdd = _mm512_inserti64x4(
+            _mm512_castsi256_si512(_mm256_inserti128_si256(_mm256_castsi128_si256(y0), y0, 1)),
+            _mm256_inserti128_si256(_mm256_castsi128_si256(y1), y1, 1), 1);
+        const __m512i z0All = _mm512_broadcast_i32x4(z0), z1All = _mm512_broadcast_i32x4(z1);
+        for (int t = 0; t < ntables; ++t) {
+            // [a0 a1 a0 a1] + [y0 y0 y1 y1] -> [b00 b10 b01 b11]; + z0 and + z1 -> the 8 corners.
+            __m512i b = lookup(T[t], _mm512_add_epi8(lookup(T[t], xIdx), yAdd));
+            GradMasks g0(lookup(T[t], _mm512_add_epi8(b, z0All)));
+            GradMasks g1(lookup(T[t], _mm512_add_epi8(b, z1All)));
+            __m512 n000 = g0.grad(0, x, y, z), n100 = g0.grad(1, xm, y, z);
+            __m512 n010 = g0.grad(2, x, ym, z), n110 = g0.grad(3, xm, ym, z);
+            __m512 n001 = g1.grad(0, x, y, zm), n101 = g1.grad(1, xm, y, zm);
+            __m512 n011 = g1.grad(2, x, ym, zm), n111 = g1.grad(3, xm, ym, zm);
+            __m512 r = lerp16(w, lerp16(v, lerp16(u, n000, n100), lerp16(u, n010, n110)),
+                              lerp16(v, lerp16(u, n001, n101), lerp16(u, n011, n111)));
+            _mm512_mask_storeu_ps(outs[t] + start, live, _mm512_mul_ps(_mm512_set1_ps(0.9f), r));
+        }
+    }
+}
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+bool haveVbmi() {
+    static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                            __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512vbmi");
+    return yes;
+}
+#endif
+
+void signed3Many(const uint8_t* const* tables, int ntables, const float* xs, const float* ys, const float* zs,
+                 int count, float* const* outs) {
+#ifdef RIBBON_NOISE_VBMI
+    if (haveVbmi()) return signed3ManyVbmi(tables, ntables, xs, ys, zs, count, outs);
+#endif
+    signed3ManyPortable(tables, ntables, xs, ys, zs, count, outs);
 }
 
 float signed4(const uint8_t* P, float x, float y, float z, float w, const Period& per) {
@@ -216,16 +363,23 @@ template <Kind K> void noiseOp(Exec& ex, const Instr& in) {
     }
     const Tables& T = tables();
     // The common case, noise of a varying point over the grid: batched.
-    if (K == Kind::Noise && inputs == 1 && dims == 3 && d.varying() && ops[0]->varying() && d.ps == 1 &&
+    if (K == Kind::Noise && inputs == 1 && dims == 3 && d.comps <= kMaxTables && d.varying() &&
+        ops[0]->varying() && d.ps == 1 &&
         ops[0]->ps == 1) {
-        const int n = ex.n();
+        const int n = ex.n(), nt = d.comps;
         std::vector<float>& tmp = noiseScratch();
-        tmp.resize(size_t(n));
-        for (int c = 0; c < d.comps; ++c) {
-            const uint8_t* P = T.perm[d.comps == 1 ? 3 : c];
-            signed3Many(P, ops[0]->comp(0), ops[0]->comp(1), ops[0]->comp(2), n, tmp.data());
+        tmp.resize(size_t(n) * size_t(nt));
+        const uint8_t* P[kMaxTables];
+        float* outs[kMaxTables];
+        for (int c = 0; c < nt; ++c) {
+            P[c] = T.perm[d.comps == 1 ? 3 : c];
+            outs[c] = tmp.data() + size_t(c) * size_t(n);
+        }
+        signed3Many(P, nt, ops[0]->comp(0), ops[0]->comp(1), ops[0]->comp(2), n, outs);
+        for (int c = 0; c < nt; ++c) {
             float* out = d.comp(c);
-            ex.forActive([&](int i) { out[i] = toUnit(tmp[size_t(i)]); });
+            const float* s = outs[c];
+            ex.forActive([&](int i) { out[i] = toUnit(s[i]); });
         }
         return;
     }
