@@ -1,9 +1,10 @@
 // Shading speed (issue 5, bench/shade): points per second of the VM running the standard
 // plastic (shaders/plastic.sl) under the standard distantlight and ambientlight, against a
-// hand-written C++ loop computing the same result in the same run; plus a noise-heavy and a
-// loop-heavy shader. Grid sizes 16 to 4096. The shaders are compiled by the compiler at its
-// default optimisation when the benchmark starts, so the figures are the VM's on what
-// `shader` emits. Before timing, the plastic benchmarks check that the VM and the C++ loop
+// hand-written C++ loop computing the same result in the same run; plus a noise-heavy shader
+// (batched, and through the point-by-point path as its baseline) and a loop-heavy one.
+// Grid sizes 16 to 4096. The shaders are compiled by the compiler at its default
+// optimisation when the benchmark starts, so the figures are the VM's on what `shader`
+// emits. Before timing, the plastic benchmarks check that the VM and the C++ loop
 // agree, so the baseline cannot drift from the shader.
 #include "libshade/compiler/compiler.h"
 #include "libshade/vm/vm_test_util.h"
@@ -28,6 +29,22 @@ surface noisy(float octaves = 6)
     point q = P * 2;
     for (i = 0; i < octaves; i += 1) {
         sum += scale * (float noise(q) - 0.5);
+        q *= 2;
+        scale *= 0.5;
+    }
+    Ci = color(sum + 0.5);
+}
+)";
+
+// The same octaves through pnoise with no periods: the same values by the point-by-point
+// path, the baseline of the batched noise of a varying point.
+const char* const kNoisyByPoint = R"(
+surface noisybypoint(float octaves = 6)
+{
+    float sum = 0, scale = 1, i;
+    point q = P * 2;
+    for (i = 0; i < octaves; i += 1) {
+        sum += scale * (float pnoise(q, point(0, 0, 0)) - 0.5);
         q *= 2;
         scale *= 0.5;
     }
@@ -200,12 +217,14 @@ void runShader(benchmark::State& state, const char* source, const char* name) {
 }
 
 void BM_NoiseVM(benchmark::State& state) { runShader(state, kNoisy, "noisy"); }
+void BM_NoiseByPointVM(benchmark::State& state) { runShader(state, kNoisyByPoint, "noisybypoint"); }
 void BM_LoopVM(benchmark::State& state) { runShader(state, kLoopy, "loopy"); }
 
 #define RIBBON_GRID_SIZES ->Arg(16)->Arg(64)->Arg(256)->Arg(1024)->Arg(4096)
 BENCHMARK(BM_PlasticVM) RIBBON_GRID_SIZES;
 BENCHMARK(BM_PlasticCpp) RIBBON_GRID_SIZES;
 BENCHMARK(BM_NoiseVM) RIBBON_GRID_SIZES;
+BENCHMARK(BM_NoiseByPointVM) RIBBON_GRID_SIZES;
 BENCHMARK(BM_LoopVM) RIBBON_GRID_SIZES;
 
 }  // namespace

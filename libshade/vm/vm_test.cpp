@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 using namespace ribbon;
 using ribbon::test::slo;
@@ -487,6 +489,49 @@ TEST(Vm, GridNoiseIsThePointByPointNoise) {
     ASSERT_TRUE(ctx.run(*inst));
     EXPECT_EQ(outputOf(ctx, *inst, "a", g.n), outputOf(ctx, *inst, "b", g.n));
     EXPECT_EQ(outputOf(ctx, *inst, "c", g.n, 3), outputOf(ctx, *inst, "d", g.n, 3));
+}
+
+TEST(Vm, GridNoiseIsThePointByPointNoiseAtAnyPoint) {
+    // The batched noise (vector code where the processor has it) against the point by
+    // point one over points spread in all three coordinates, across the sign, near and on
+    // lattice planes, at the edge of the lattice range, and NaN and infinities (taken as
+    // 0); 1001 points, so the last block is short.
+    Fixture fx;
+    auto inst = fx.instance(slo("surface", "nb",
+                                {"global varying point P", "oparam varying float a = 0", "oparam varying float b = 0",
+                                 "oparam varying color c = 0 0 0", "oparam varying color d = 0 0 0",
+                                 "const uniform point $c0 = 0 0 0"},
+                                {"noise a P", "pnoise b P $c0", "noise c P", "pnoise d P $c0"}));
+    ASSERT_TRUE(inst) << fx.diags.text();
+    TestGrid g(77, 13);
+    const float special[] = {0.0f, -0.0f, 1.0f, -1.0f, 255.0f, 256.0f, -257.0f, 0.99999994f, -0.99999994f,
+                             1e-40f, -1e-40f, 1073741760.0f, -1073741760.0f, 1073741824.0f, -1073741824.0f,
+                             1e30f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                             -std::numeric_limits<float>::infinity(), 16777216.0f, -8388607.5f};
+    const int ns = int(sizeof special / sizeof special[0]);
+    uint32_t state = 12345;
+    auto next = [&] {
+        state = state * 1664525u + 1013904223u;
+        return float(state >> 8) / float(1 << 24);
+    };
+    for (int k = 0; k < g.n; ++k)
+        for (int c = 0; c < 3; ++c) {
+            float scale = k % 4 == 0 ? 1000.0f : (k % 4 == 1 ? 10.0f : 1.0f);
+            float x = (next() - 0.5f) * 2.0f * scale;
+            if (k < ns * 3) x = special[(k + c * 7) % ns];
+            g.P[size_t(c * g.n + k)] = x;
+        }
+    ShadingContext ctx(fx.system);
+    ctx.beginBatch(g.points);
+    ASSERT_TRUE(ctx.run(*inst));
+    auto a = outputOf(ctx, *inst, "a", g.n), b = outputOf(ctx, *inst, "b", g.n);
+    auto c = outputOf(ctx, *inst, "c", g.n, 3), d = outputOf(ctx, *inst, "d", g.n, 3);
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(c, d);
+    // Not a constant: the values spread over the range.
+    float lo = *std::min_element(a.begin(), a.end()), hi = *std::max_element(a.begin(), a.end());
+    EXPECT_LT(lo, 0.3f);
+    EXPECT_GT(hi, 0.7f);
 }
 
 TEST(Vm, SplineThroughLinearDataIsLinear) {
