@@ -10,6 +10,8 @@
 // images with noise differ from PRMan's in detail, not in character.
 #include "libshade/vm/vm_pvt.h"
 
+#include <atomic>
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -297,10 +299,13 @@ bool haveVbmi() {
 }
 #endif
 
+std::atomic<bool> vectorNoiseAllowed{true};
+
 void signed3Many(const uint8_t* const* tables, int ntables, const float* xs, const float* ys, const float* zs,
                  int count, float* const* outs) {
 #ifdef RIBBON_NOISE_VBMI
-    if (haveVbmi()) return signed3ManyVbmi(tables, ntables, xs, ys, zs, count, outs);
+    if (haveVbmi() && vectorNoiseAllowed.load(std::memory_order_relaxed))
+        return signed3ManyVbmi(tables, ntables, xs, ys, zs, count, outs);
 #endif
     signed3ManyPortable(tables, ntables, xs, ys, zs, count, outs);
 }
@@ -408,6 +413,8 @@ template <Kind K> void noiseOp(Exec& ex, const Instr& in) {
 }
 
 }  // namespace
+
+void allowVectorNoise(bool allow) { vectorNoiseAllowed.store(allow, std::memory_order_relaxed); }
 
 void registerNoiseOps(OpRegistry& r) {
     for (const char* t : {"float", "color", "point", "vector"}) {

@@ -113,6 +113,9 @@ private:
 void registerCoreOps(OpRegistry& r);
 void registerMathOps(OpRegistry& r);
 void registerNoiseOps(OpRegistry& r);
+// Whether the batched noise may use its AVX-512 form where the processor has it (the
+// default); tests turn it off to check the portable form on the same machine.
+void allowVectorNoise(bool allow);
 void registerGeomOps(OpRegistry& r);
 void registerColorOps(OpRegistry& r);
 void registerMatrixOps(OpRegistry& r);

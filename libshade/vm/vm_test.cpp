@@ -1,6 +1,7 @@
 // The VM on hand-written .slo programs: control flow under masks, derivatives, lights,
 // message passing, spaces, the non-finite policy and the limits. Expected values are
 // computed independently in each test.
+#include "libshade/vm/vm_pvt.h"
 #include "libshade/vm/vm_test_util.h"
 
 #include <gtest/gtest.h>
@@ -521,17 +522,22 @@ TEST(Vm, GridNoiseIsThePointByPointNoiseAtAnyPoint) {
             if (k < ns * 3) x = special[(k + c * 7) % ns];
             g.P[size_t(c * g.n + k)] = x;
         }
-    ShadingContext ctx(fx.system);
-    ctx.beginBatch(g.points);
-    ASSERT_TRUE(ctx.run(*inst));
-    auto a = outputOf(ctx, *inst, "a", g.n), b = outputOf(ctx, *inst, "b", g.n);
-    auto c = outputOf(ctx, *inst, "c", g.n, 3), d = outputOf(ctx, *inst, "d", g.n, 3);
-    EXPECT_EQ(a, b);
-    EXPECT_EQ(c, d);
-    // Not a constant: the values spread over the range.
-    float lo = *std::min_element(a.begin(), a.end()), hi = *std::max_element(a.begin(), a.end());
-    EXPECT_LT(lo, 0.3f);
-    EXPECT_GT(hi, 0.7f);
+    // Both batched forms: the vector one (where this processor has it) and the portable one.
+    for (bool vector : {true, false}) {
+        vm::allowVectorNoise(vector);
+        ShadingContext ctx(fx.system);
+        ctx.beginBatch(g.points);
+        ASSERT_TRUE(ctx.run(*inst));
+        auto a = outputOf(ctx, *inst, "a", g.n), b = outputOf(ctx, *inst, "b", g.n);
+        auto c = outputOf(ctx, *inst, "c", g.n, 3), d = outputOf(ctx, *inst, "d", g.n, 3);
+        EXPECT_EQ(a, b) << "vector form allowed: " << vector;
+        EXPECT_EQ(c, d) << "vector form allowed: " << vector;
+        // Not a constant: the values spread over the range.
+        float lo = *std::min_element(a.begin(), a.end()), hi = *std::max_element(a.begin(), a.end());
+        EXPECT_LT(lo, 0.3f);
+        EXPECT_GT(hi, 0.7f);
+    }
+    vm::allowVectorNoise(true);
 }
 
 TEST(Vm, SplineThroughLinearDataIsLinear) {
