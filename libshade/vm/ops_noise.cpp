@@ -228,8 +228,9 @@ RIBBON_VBMI inline __m512 negateWhere(__mmask16 k, __m512 a) {
     return _mm512_castsi512_ps(_mm512_mask_xor_epi32(bits, k, bits, _mm512_set1_epi32(int(0x80000000u))));
 }
 
-// grad3 of 4 corners at once: the hashes of corner j in bytes 16j..16j+15 of `h`,
-// the corner's x offsets in `x[j]` etc.
+// grad3 for four corners of 16 points: corner j's hashes are bytes 16j..16j+15 of `h`.
+// The selects and signs as bit masks of all 64 bytes at once; grad(j, ...) takes corner
+// j's 16 bits of each with that corner's offsets.
 struct GradMasks {
     uint64_t hiA, hiB, bx, negA, negB;
     RIBBON_VBMI explicit GradMasks(__m512i h) {
@@ -292,9 +293,14 @@ RIBBON_VBMI void signed3ManyVbmi(const uint8_t* const* tables, int ntables, cons
 #pragma GCC diagnostic pop
 #endif
 
+// The processor's features (and the system's saving of the AVX-512 registers, which the
+// compiler's check includes), read once.
 bool haveVbmi() {
-    static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-                            __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512vbmi");
+    static const bool yes = [] {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+               __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512vbmi");
+    }();
     return yes;
 }
 #endif
