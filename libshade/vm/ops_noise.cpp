@@ -134,12 +134,22 @@ template <bool Periodic> float signed3(const uint8_t* P, float x, float y, float
 // component), the same values. Two forms, chosen once at run time (the build targets
 // any x86-64): with AVX-512 VBMI a block of 16 points is one vector per coordinate and
 // the 14 permutation look-ups per point and table are byte permutes of the 256-entry
-// table held in four registers; elsewhere, loops over blocks of 16 points. Both form
+// table held in four registers; elsewhere, loops over blocks of 16 points. All form
 // the same floating-point operations in the same order as signed3, and this file is
 // compiled with -ffp-contract=off (libshade/CMakeLists.txt: no fused multiply-adds), so
 // every form gives the same bits.
 constexpr int kMaxTables = 3;
 
+// The portable form also as an AVX2 build of the same loops, picked at load time (GCC's
+// function versions, which need the GNU C library's indirect functions): 1.4x faster on
+// processors with AVX2 but not AVX-512 VBMI.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__GLIBC__)
+#define RIBBON_NOISE_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define RIBBON_NOISE_CLONES
+#endif
+
+RIBBON_NOISE_CLONES
 void signed3ManyPortable(const uint8_t* const* tables, int ntables, const float* xs, const float* ys,
                          const float* zs, int count, float* const* outs) {
     constexpr int B = 16;
