@@ -562,7 +562,7 @@ struct Hider::Impl {
                                 if (!quad.test(xs + s0, ys + s0, count, row)) continue;
                                 for (int c = 0; c < count; ++c) {
                                     if (!row.in[c]) continue;
-                                    float w[4];
+                                    float w[4] = {0, 0, 0, 0};
                                     row.weights(c, w);
                                     hit(first + size_t(s0 + c), xs[s0 + c], ys[s0 + c], w, pixel);
                                 }
