@@ -80,11 +80,6 @@ bool parseDisplayMode(const std::string& mode, std::vector<OutputChannel>& out, 
     return true;
 }
 
-float ditherNoise(int x, int y, int channel) {
-    return vm::hashToUnit(
-        vm::hash64((uint64_t(uint32_t(x)) << 32) ^ uint64_t(uint32_t(y)) ^ (uint64_t(channel) << 56)));
-}
-
 namespace {
 
 // "zfile" and "shadow": the depth of the whole frame (pixels outside the crop window

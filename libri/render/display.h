@@ -6,6 +6,7 @@
 #pragma once
 
 #include "libri/render/hider.h"
+#include "libshade/base/math.h"
 
 #include <map>
 #include <string>
@@ -25,7 +26,9 @@ TypeCode outputChannelType(ParamType t);
 
 // The dither of quantisation at raster pixel (x, y) for the channel-th channel of an
 // output, in [0, 1): a hash, so an image does not depend on the order it was written in.
-float ditherNoise(int x, int y, int channel);
+inline float ditherNoise(int x, int y, int channel) {
+    return hashToUnit(hash64((uint64_t(uint32_t(x)) << 32) ^ uint64_t(uint32_t(y)) ^ (uint64_t(channel) << 56)));
+}
 
 // Writes every display of the options. Returns false (with messages) if one failed.
 bool writeDisplays(const FrameBuffer& fb, const Camera& camera, const RenderOptions& options,

@@ -125,12 +125,12 @@ FilterTable::FilterTable(PixelFilterFn fn, float xw, float yw)
     float largest = 0;
     for (float v : table_) largest = std::max(largest, std::fabs(v));
     if (centre == 0 || largest == 0) return;
-    std::vector<float> along(static_cast<size_t>(nx_)), across(static_cast<size_t>(ny_));
-    for (int i = 0; i < nx_; ++i) along[size_t(i)] = table_[size_t(jc) * size_t(nx_) + size_t(i)];
-    for (int j = 0; j < ny_; ++j) across[size_t(j)] = table_[size_t(j) * size_t(nx_) + size_t(ic)] / centre;
+    std::vector<float> along(static_cast<size_t>(nx_ + 2)), across(static_cast<size_t>(ny_ + 2));
+    for (int i = 0; i < nx_; ++i) along[size_t(i + 1)] = table_[size_t(jc) * size_t(nx_) + size_t(i)];
+    for (int j = 0; j < ny_; ++j) across[size_t(j + 1)] = table_[size_t(j) * size_t(nx_) + size_t(ic)] / centre;
     for (int j = 0; j < ny_; ++j)
         for (int i = 0; i < nx_; ++i)
-            if (std::fabs(along[size_t(i)] * across[size_t(j)] - table_[size_t(j) * size_t(nx_) + size_t(i)]) >
+            if (std::fabs(along[size_t(i + 1)] * across[size_t(j + 1)] - table_[size_t(j) * size_t(nx_) + size_t(i)]) >
                 1e-5f * largest)
                 return;
     alongX_ = std::move(along);

@@ -32,22 +32,24 @@ public:
     // gaussian, sinc, the separable Catmull-Rom, ...): weight(dx, dy) is then, to
     // rounding, weightX(dx) * weightY(dy) times a constant that the division by the sum
     // of the weights removes.
+    // The factors are padded with a zero at both ends, so they are read without a branch
+    // (offsets of finite samples only).
     bool separable() const { return !alongX_.empty(); }
-    float weightX(float dx) const {
-        if (dx <= -rx_ || dx >= rx_) return 0;
-        return alongX_[size_t(std::min(int((dx + rx_) * sx_), nx_ - 1))];
-    }
-    float weightY(float dy) const {
-        if (dy <= -ry_ || dy >= ry_) return 0;
-        return alongY_[size_t(std::min(int((dy + ry_) * sy_), ny_ - 1))];
-    }
+    float weightX(float dx) const { return alongX_[padded(dx, rx_, sx_, nx_)]; }
+    float weightY(float dy) const { return alongY_[padded(dy, ry_, sy_, ny_)]; }
 
 private:
+    // The padded index of offset d along an axis of radius r, s entries a pixel, n in all:
+    // the entry weight() reads plus one, or 0 (a zero) outside the support.
+    static size_t padded(float d, float r, float s, int n) {
+        const int i = std::min(int(std::max((d + r) * s, 0.0f)), n - 1) + 1;
+        return size_t((d > -r && d < r) ? i : 0);
+    }
     float rx_, ry_;
     int nx_, ny_;
     float sx_, sy_;
     std::vector<float> table_;
-    std::vector<float> alongX_, alongY_;   // the factors of a separable table, else empty
+    std::vector<float> alongX_, alongY_;   // the factors of a separable table (padded), else empty
 };
 
 }  // namespace ribbon

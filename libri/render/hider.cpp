@@ -23,6 +23,9 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+// Four floats in one vector register (GCC and Clang vector extensions).
+typedef float Lane4 __attribute__((vector_size(16)));
+
 inline float rand01(uint64_t key) { return vm::hashToUnit(vm::hash64(key)); }
 inline uint64_t pixelKey(int px, int py, int s, uint64_t salt) {
     return (uint64_t(uint32_t(px)) << 40) ^ (uint64_t(uint32_t(py)) << 18) ^ uint64_t(s) ^ (salt * 0x9e3779b97f4a7c15ull);
@@ -106,7 +109,6 @@ ForwardShare::~ForwardShare() {
 // the visibility test of a micropolygon reads 12 bytes a sample, not the whole record.
 struct SampleHit {
     float C[3];
-    uint32_t id;
     int aov;        // offset of the point's outputs in the aov pool
     bool matte;
 };
@@ -172,7 +174,9 @@ struct Hider::Impl {
     // its samples nearer than nearZ are dropped (orthographic: eyeZ is -infinity).
     float eyeZ;
     bool motion;                   // shutter open < close
-    bool midpoint;                 // Hider "hidden" "depthfilter" "midpoint"
+    // Hider "hidden" "depthfilter": min (the default), max, average or midpoint.
+    enum class DepthFilter { Min, Max, Average, Midpoint } depthFilter;
+    bool midpoint;                 // depthFilter == Midpoint
     std::vector<std::unique_ptr<BucketState>> buckets;
     std::vector<FrameBuffer::Channel> aovs;   // shader outputs the displays want
     int aovFloats = 0;
@@ -238,6 +242,8 @@ struct Hider::Impl {
         std::vector<int> trans;
         std::vector<float> when;
         std::vector<float> second;
+        std::vector<uint64_t> hashes;    // one pixel's sample hashes (scratch)
+        std::vector<float> noDepth;      // infinities, for the "midpoint" row tests (scratch)
         std::vector<float> pixelDepth;   // per pixel: farthest opaque depth of its samples
         std::vector<uint8_t> depthStale; // per pixel: pixelDepth must be recomputed
         uint64_t hits = 0;               // samples that took a visible point
@@ -245,9 +251,9 @@ struct Hider::Impl {
         std::vector<float> acc;          // filtered sums per bucket pixel (scratch)
         std::vector<float> wsum;         // their filter weights (scratch)
         std::vector<uint8_t> needed;     // per pixel: its samples are filtered (scratch)
-        std::vector<float> values;       // per pixel: its samples' resolved values (scratch)
-        std::vector<float> lanes;        // one pixel's sums, per sample (scratch)
-        std::vector<float> weights;      // per pixel: its samples' filter weights (scratch)
+        std::vector<float> values;       // the same: its samples' resolved values (scratch)
+        std::vector<Lane4> lanes;        // one pixel's sums, in four lanes (scratch)
+        std::vector<float> weights;      // per pixel of a ring of rows: its samples' filter weights (scratch)
         std::vector<TransNode> nodes;
         std::vector<float> aovPool;
         int bucketX0, bucketX1, bucketY0, bucketY1;   // the bucket's own pixels
@@ -282,7 +288,8 @@ struct Hider::Impl {
         b.touched.assign(pixels, 0);
         float t0 = cam.shutter[0], t1 = cam.shutter[1];
         const float inv16 = 1.0f / 65536.0f, inv8 = 1.0f / 256.0f;
-        const float stepX = 1.0f / float(sx), stepY = 1.0f / float(sy);
+        const bool jitter = opt.jitter;   // else every sample sits at its stratum's centre
+        b.hashes.resize(size_t(spp));
         size_t k = 0;
         for (int j = 0; j < b.ph; ++j)
             for (int i = 0; i < b.pw; ++i) {
@@ -291,16 +298,24 @@ struct Hider::Impl {
                 int toff = int(pk % uint64_t(spp)), loff = int((pk >> 32) % uint64_t(spp));
                 float* xs = &b.xy[2 * k];   // the pixel's x positions, then its y positions
                 float* ys = xs + spp;
+                // One hash per sample: 16 bits each for the x and y jitter and the time, 8
+                // bits each for the lens position inside its stratum.
+                uint64_t* hs = &b.hashes[0];
+                for (int s = 0; s < spp; ++s) hs[s] = vm::hash64(pixelKey(px, py, s, 1));
+                for (int iy = 0, s = 0; iy < sy; ++iy)
+                    for (int ix = 0; ix < sx; ++ix, ++s) {
+                        const uint64_t h = hs[s];
+                        const float jx = jitter ? (float(h & 0xffffu) + 0.5f) * inv16 : 0.5f;
+                        const float jy = jitter ? (float((h >> 16) & 0xffffu) + 0.5f) * inv16 : 0.5f;
+                        xs[s] = float(px) + (float(ix) + jx) / float(sx);
+                        ys[s] = float(py) + (float(iy) + jy) / float(sy);
+                    }
+                if (!timed) {
+                    k += size_t(spp);
+                    continue;
+                }
                 for (int s = 0; s < spp; ++s, ++k) {
-                    // One hash per sample: 16 bits each for the x and y jitter and the time,
-                    // 8 bits each for the lens position inside its stratum.
-                    uint64_t h = vm::hash64(pixelKey(px, py, s, 1));
-                    int ix = s % sx, iy = s / sx;
-                    float jx = opt.jitter ? (float(h & 0xffffu) + 0.5f) * inv16 : 0.5f;
-                    float jy = opt.jitter ? (float((h >> 16) & 0xffffu) + 0.5f) * inv16 : 0.5f;
-                    xs[s] = float(px) + (float(ix) + jx) * stepX;
-                    ys[s] = float(py) + (float(iy) + jy) * stepY;
-                    if (!timed) continue;
+                    uint64_t h = hs[s];
                     float* w = &b.when[3 * k];
                     w[0] = t0;
                     if (motion) {
@@ -394,7 +409,6 @@ struct Hider::Impl {
             noteBehind(b, k, old);
             SampleHit& h = b.hit[k];
             h.C[0] = C[0], h.C[1] = C[1], h.C[2] = C[2];
-            h.id = id;
             h.matte = matte;
             if (aovFloats) {
                 // The first opaque point of the sample takes a place in the pool.
@@ -435,6 +449,10 @@ struct Hider::Impl {
         if (dof)
             for (float c : g.coc) maxCoc = std::max(maxCoc, std::fabs(c));
         QuadSetup::Row row;
+        // The row test drops samples with a nearer opaque point, except for the "midpoint"
+        // depth filter, which notes the surface behind (an array of infinities instead).
+        if (midpoint) b.noDepth.assign(b.depth.size() + QuadSetup::Row::kWidth, kInf);
+        const float* depthLimit = midpoint ? b.noDepth.data() : b.depth.data();
         for (const SampledGrid::Block& blk : g.blocks) {
             if (blk.xmax < bx0 || blk.xmin >= bx1 || blk.ymax < by0 || blk.ymin >= by1) continue;
             if (g.cullHidden && blk.zmin > occluderDepth(b, blk.xmin, blk.xmax, blk.ymin, blk.ymax)) continue;
@@ -475,15 +493,16 @@ struct Hider::Impl {
                         ax[k] = g.x[0][size_t(vi[k])], ay[k] = g.y[0][size_t(vi[k])], az[k] = g.z[0][size_t(vi[k])];
                     quad.set(ax, ay);
                 }
-                // A sample si at (sxr, syr) inside the micropolygon, with the weights w of
-                // its corners: depth, trim and clipping tests, then the visible point.
-                auto hit = [&](size_t si, float sxr, float syr, const float* w, size_t pixel) __attribute__((always_inline)) {
+                // A sample si at (sxr, syr) inside the micropolygon at depth z, with the
+                // weights w of its corners (needed for trims, smooth shading and a moving
+                // or defocused micropolygon): depth, trim and clipping tests, then the
+                // visible point.
+                auto hit = [&](size_t si, float sxr, float syr, const float* w, float z, size_t pixel) __attribute__((always_inline)) {
                     if (g.trim) {
                         float u = 0, v = 0;
                         for (int k = 0; k < 4; ++k) u += w[k] * g.u[size_t(vi[k])], v += w[k] * g.v[size_t(vi[k])];
                         if (g.trim->trimmedAway(u, v)) return;
                     }
-                    float z = w[0] * az[0] + w[1] * az[1] + w[2] * az[2] + w[3] * az[3];
                     if (z < nearZ || z > farZ || z >= b.depth[si]) {
                         if (z >= b.depth[si]) noteBehind(b, si, z);
                         return;
@@ -545,7 +564,8 @@ struct Hider::Impl {
                                     }
                                 }
                                 float w[4];
-                                if (insideQuad(ax, ay, xs[s], ys[s], w)) hit(si, xs[s], ys[s], w, pixel);
+                                if (insideQuad(ax, ay, xs[s], ys[s], w))
+                                    hit(si, xs[s], ys[s], w, w[0] * az[0] + w[1] * az[1] + w[2] * az[2] + w[3] * az[3], pixel);
                             }
                             continue;
                         }
@@ -559,12 +579,11 @@ struct Hider::Impl {
                         for (int iy = iy0; iy <= iy1; ++iy)
                             for (int c0 = ix0; c0 <= ix1; c0 += QuadSetup::Row::kWidth) {
                                 const int s0 = iy * sx + c0, count = std::min(QuadSetup::Row::kWidth, ix1 + 1 - c0);
-                                if (!quad.test(xs + s0, ys + s0, count, row)) continue;
+                                if (!quad.test(xs + s0, ys + s0, count, row, az, depthLimit + first + s0, nearZ, farZ)) continue;
                                 for (int c = 0; c < count; ++c) {
                                     if (!row.in[c]) continue;
-                                    float w[4] = {0, 0, 0, 0};
-                                    row.weights(c, w);
-                                    hit(first + size_t(s0 + c), xs[s0 + c], ys[s0 + c], w, pixel);
+                                    const float w[4] = {row.w[0][c], row.w[1][c], row.w[2][c], row.w[3][c]};
+                                    hit(first + size_t(s0 + c), xs[s0 + c], ys[s0 + c], w, row.z[c], pixel);
                                 }
                             }
                     }
@@ -618,27 +637,51 @@ struct Hider::Impl {
         bool weights(float x, float y, float w[4]) const {
             return weightsOf(e[0].at(x, y), e[1].at(x, y), e[2].at(x, y), e[3].at(x, y), e[4].at(x, y), w);
         }
-        // The edge values of a row of samples, computed together (the loop vectorises),
-        // and which of them are inside.
+        // The edge values and depths of a row of samples, computed together (the loop
+        // vectorises), and which of them are inside and nearer than a limit.
         struct Row {
             static constexpr int kWidth = 4;
-            float v[5][kWidth];
+            float w[4][kWidth];   // corner weights
+            float z[kWidth];
             int32_t in[kWidth];
-            void weights(int c, float w[4]) const { weightsOf(v[0][c], v[1][c], v[2][c], v[3][c], v[4][c], w); }
         };
-        // Tests the first `count` (<= Row::kWidth) samples at xs, ys; true if any is
-        // inside. Reads Row::kWidth values at each (the buffer is padded for it).
-        bool test(const float* xs, const float* ys, int count, Row& r) const {
+        // m ? a : b, as a bitwise select (keeps a loop branch-free).
+        static float select(int32_t m, float a, float b) {
+            uint32_t ua, ub;
+            std::memcpy(&ua, &a, 4), std::memcpy(&ub, &b, 4);
+            const uint32_t pick = 0u - uint32_t(m), bits = (ua & pick) | (ub & ~pick);
+            float out;
+            std::memcpy(&out, &bits, 4);
+            return out;
+        }
+        // Tests the first `count` (<= Row::kWidth) samples at xs, ys against the quad with
+        // corner depths az: inside, at a depth in [nearZ, farZ] and nearer than limit[c].
+        // True if any passes. Reads Row::kWidth values at each (the buffer is padded).
+        bool test(const float* xs, const float* ys, int count, Row& r, const float* az, const float* limit,
+                  float nearZ, float farZ) const {
             for (int c = 0; c < Row::kWidth; ++c) {
                 const float x = xs[c], y = ys[c];
                 float v[5];
-                for (int k = 0; k < 5; ++k) v[k] = r.v[k][c] = e[k].sign * (e[k].dx * (y - e[k].oy) - e[k].dy * (x - e[k].ox));
+                for (int k = 0; k < 5; ++k) v[k] = e[k].sign * (e[k].dx * (y - e[k].oy) - e[k].dy * (x - e[k].ox));
                 const float d1 = v[1] + v[2] + v[0], d2 = v[3] + v[4] - v[2];
                 const int32_t abc = ((d1 > 0) & (v[1] >= 0) & (v[2] >= 0) & (v[0] >= 0)) |
                                     ((d1 < 0) & (v[1] <= 0) & (v[2] <= 0) & (v[0] <= 0));
                 const int32_t acd = ((d2 > 0) & (v[3] >= 0) & (v[4] >= 0) & (-v[2] >= 0)) |
                                     ((d2 < 0) & (v[3] <= 0) & (v[4] <= 0) & (-v[2] <= 0));
-                r.in[c] = (abc | acd) & int32_t(c < count);
+                // The corner weights and the depth in whichever triangle holds the sample,
+                // computed as weightsOf does (the same values to the last bit).
+                const float a0 = v[1] / d1, a1 = v[2] / d1, a2 = v[0] / d1;
+                const float c0 = v[3] / d2, c2 = v[4] / d2, c3 = -v[2] / d2;
+                const float z1 = a0 * az[0] + a1 * az[1] + a2 * az[2] + 0.0f * az[3];
+                const float z2 = c0 * az[0] + 0.0f * az[1] + c2 * az[2] + c3 * az[3];
+                const float z = select(abc, z1, z2);
+                r.w[0][c] = select(abc, a0, c0);
+                r.w[1][c] = select(abc, a1, 0.0f);
+                r.w[2][c] = select(abc, a2, c2);
+                r.w[3][c] = select(abc, 0.0f, c3);
+                r.z[c] = z;
+                r.in[c] = (abc | acd) & int32_t(c < count) & int32_t(z >= nearZ) & int32_t(z <= farZ) &
+                          int32_t(z < limit[c]);
             }
             int32_t any = 0;
             for (int c = 0; c < Row::kWidth; ++c) any |= r.in[c];
@@ -749,7 +792,7 @@ struct Hider::Impl {
             return;
         }
         // Hidden here behind opaque samples: pass it on to the rest of its region.
-        if (attr.cullHidden && opt.depthFilter != "midpoint" && cb.min.z > occluderDepth(buf, x0, x1, y0, y1)) {
+        if (attr.cullHidden && !midpoint && cb.min.z > occluderDepth(buf, x0, x1, y0, y1)) {
             forwardHidden(std::move(t), bx, by);
             return;
         }
@@ -1108,7 +1151,7 @@ struct Hider::Impl {
                 visibleCount += vis;
             }
         makeBlocks(*sg);
-        sg->cullHidden = attr.cullHidden && opt.depthFilter != "midpoint";
+        sg->cullHidden = attr.cullHidden && !midpoint;
         if (visibleCount == 0) {
             stats.culledBackfacing.fetch_add(1, std::memory_order_relaxed);
             ctx.endBatch();
@@ -1353,111 +1396,128 @@ struct Hider::Impl {
         }
     }
 
-    // The filter, in two passes over the buffer. First every sample that matters (one
-    // that saw something, or one under the filter of a pixel that did) is resolved once
-    // and weighed for each pixel it can reach: by its column and row weights for a
-    // separable filter, else by the 2-D weight of each pixel. The arrays hold a cell's
-    // samples side by side (value c of sample s at [c][s]), so the second pass, each
-    // bucket pixel summing the cells around it, runs down a cell's samples in lanes.
-    // Pixels with nothing visible under the filter stay empty.
+    // The filter sums a cell's samples kLanes at a time, in vectors of four.
+    static constexpr int kLanes = 16;
+    static Lane4 load4(const float* p) {
+        Lane4 v;
+        std::memcpy(&v, p, sizeof v);
+        return v;
+    }
+    // The weights of kLanes samples (products of a and c, else a itself), added to *wsum,
+    // and their weighted values (rows of `stride` floats at v) to sum[0..per).
+    static void weighLanes(const float* a, const float* c, const float* v, size_t stride, int per, Lane4* wsum,
+                           Lane4* sum) {
+        for (int s = 0; s < kLanes; s += 4) {
+            const Lane4 w = c ? load4(a + s) * load4(c + s) : load4(a + s);
+            *wsum += w;
+            if (v)
+                for (int k = 0; k < per; ++k) sum[k] += w * load4(v + size_t(k) * stride + size_t(s));
+        }
+    }
+    static float total(Lane4 v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+
+    // The filter. Every sample that matters (one that saw something, or one under the
+    // filter of a pixel that did) is resolved once and weighed for each pixel it can
+    // reach: by its column and row weights for a separable filter, else by the 2-D weight
+    // of each pixel. The arrays hold a cell's samples side by side (value c of sample s at
+    // [c][s], padded to whole lanes with zeros), so each bucket pixel sums the cells
+    // around it a lane of samples at a time. Cells are prepared a row at a time into a
+    // ring of the 2 * margin + 1 rows the current pixel row needs, which keeps the
+    // filter's memory small. Pixels with nothing visible under the filter stay empty.
     void filterBucket(Buffer& b) {
         const int per = 4 + aovFloats;
         const int bwid = b.bucketX1 - b.bucketX0, bhgt = b.bucketY1 - b.bucketY0;
         b.acc.assign(size_t(bwid) * size_t(bhgt) * size_t(per), 0.0f);
         b.wsum.assign(size_t(bwid) * size_t(bhgt), 0.0f);
         if (std::find(b.touched.begin(), b.touched.end(), uint8_t(1)) == b.touched.end()) return;
-        const int rx = margin, ry = margin;   // the reach in pixels (the buffer's margin)
-        const int nX = 2 * rx + 1, nY = 2 * ry + 1;
+        const int r = margin;   // the reach in pixels, both ways
+        const int nX = 2 * r + 1, nY = 2 * r + 1;
         const bool separable = filter.separable();
-        const int perCell = separable ? nX + nY : nX * nY;   // weight rows of spp floats
-        const size_t cells = size_t(b.pw) * size_t(b.ph), n = size_t(spp);
-        auto touched = [&](int i, int j) { return b.touched[size_t(j) * size_t(b.pw) + size_t(i)] != 0; };
+        const int perCell = separable ? nX + nY : nX * nY;   // weight rows
+        const size_t pw = size_t(b.pw);
+        const size_t n = size_t((spp + kLanes - 1) / kLanes * kLanes);   // a row, in whole lanes
+        auto touched = [&](int i, int j) { return b.touched[size_t(j) * pw + size_t(i)] != 0; };
         // Which cells matter: a cell with a visible point, or one within the filter of a
         // bucket pixel with one.
-        b.needed.assign(cells, 0);
-        for (int j = margin; j < margin + bhgt; ++j)
-            for (int i = margin; i < margin + bwid; ++i) {
+        b.needed.assign(pw * size_t(b.ph), 0);
+        for (int j = r; j < r + bhgt; ++j)
+            for (int i = r; i < r + bwid; ++i) {
                 bool any = false;
-                for (int v = j - ry; v <= j + ry && !any; ++v)
-                    for (int u = i - rx; u <= i + rx && !any; ++u) any = touched(u, v);
+                for (int v = j - r; v <= j + r && !any; ++v)
+                    for (int u = i - r; u <= i + r && !any; ++u) any = touched(u, v);
                 if (!any) continue;
-                for (int v = j - ry; v <= j + ry; ++v)
-                    for (int u = i - rx; u <= i + rx; ++u) b.needed[size_t(v) * size_t(b.pw) + size_t(u)] = 1;
+                for (int v = j - r; v <= j + r; ++v)
+                    for (int u = i - r; u <= i + r; ++u) b.needed[size_t(v) * pw + size_t(u)] = 1;
             }
-        b.weights.resize(cells * size_t(perCell) * n);
-        b.values.resize(cells * size_t(per) * n);
+        // Zeros in the padding lanes, set once: rows are only written up to spp.
+        b.weights.assign(size_t(nY) * pw * size_t(perCell) * n, 0.0f);
+        b.values.assign(size_t(nY) * pw * size_t(per) * n, 0.0f);
+        auto weightsOf = [&](int i, int j) { return &b.weights[((size_t(j % nY) * pw + size_t(i)) * size_t(perCell)) * n]; };
+        auto valuesOf = [&](int i, int j) { return &b.values[((size_t(j % nY) * pw + size_t(i)) * size_t(per)) * n]; };
         std::vector<float> value(static_cast<size_t>(per));
         std::vector<const TransNode*> tmp;
-        for (int j = 0; j < b.ph; ++j)
+        // Weights and values of the cells of buffer row j, into its ring row.
+        auto prepare = [&](int j) {
             for (int i = 0; i < b.pw; ++i) {
-                const size_t cell = size_t(j) * size_t(b.pw) + size_t(i);
+                const size_t cell = size_t(j) * pw + size_t(i);
                 if (!b.needed[cell]) continue;
-                const float* xs = &b.xy[2 * cell * n];
-                float* W = &b.weights[cell * size_t(perCell) * n];
-                // Pixel (i - rx + d) of the buffer is weight row d of the cell.
-                const float cx = float(b.px0 + i - rx) + 0.5f, cy = float(b.py0 + j - ry) + 0.5f;
-                for (int s = 0; s < spp; ++s) {
-                    const float x = xs[s], y = xs[spp + s];
-                    if (separable) {
-                        for (int d = 0; d < nX; ++d) W[size_t(d) * n + size_t(s)] = filter.weightX(x - (cx + float(d)));
-                        for (int d = 0; d < nY; ++d) W[size_t(nX + d) * n + size_t(s)] = filter.weightY(y - (cy + float(d)));
-                    } else {
-                        for (int dy = 0; dy < nY; ++dy)
-                            for (int dx = 0; dx < nX; ++dx)
-                                W[size_t(dy * nX + dx) * n + size_t(s)] = filter.weight(x - (cx + float(dx)), y - (cy + float(dy)));
-                    }
+                const float* xs = &b.xy[2 * cell * size_t(spp)];
+                const float* ys = xs + spp;
+                float* W = weightsOf(i, j);
+                // Pixel (i - r + d) of the buffer is weight row d of the cell.
+                const float cx = float(b.px0 + i - r) + 0.5f, cy = float(b.py0 + j - r) + 0.5f;
+                if (separable) {
+                    for (int d = 0; d < nX; ++d)
+                        for (int s = 0; s < spp; ++s) W[size_t(d) * n + size_t(s)] = filter.weightX(xs[s] - (cx + float(d)));
+                    for (int d = 0; d < nY; ++d)
+                        for (int s = 0; s < spp; ++s) W[size_t(nX + d) * n + size_t(s)] = filter.weightY(ys[s] - (cy + float(d)));
+                } else {
+                    for (int dy = 0; dy < nY; ++dy)
+                        for (int dx = 0; dx < nX; ++dx)
+                            for (int s = 0; s < spp; ++s)
+                                W[size_t(dy * nX + dx) * n + size_t(s)] =
+                                    filter.weight(xs[s] - (cx + float(dx)), ys[s] - (cy + float(dy)));
                 }
                 if (!b.touched[cell]) continue;
-                float* V = &b.values[cell * size_t(per) * n];
+                float* V = valuesOf(i, j);
                 for (int s = 0; s < spp; ++s) {
-                    resolveSample(b, cell * n + size_t(s), value.data(), value[3], value.data() + 4, tmp);
+                    resolveSample(b, cell * size_t(spp) + size_t(s), value.data(), value[3], value.data() + 4, tmp);
                     for (int c = 0; c < per; ++c) V[size_t(c) * n + size_t(s)] = value[size_t(c)];
                 }
             }
-        // Per pixel, lane s sums sample s of every cell around it; the lanes are added last.
-        b.lanes.resize(size_t(per + 2) * n);
-        float* w = b.lanes.data();
-        float* lw = w + n;
-        float* la = lw + n;
-        for (int j = margin; j < margin + bhgt; ++j)
-            for (int i = margin; i < margin + bwid; ++i) {
-                if (!b.needed[size_t(j) * size_t(b.pw) + size_t(i)]) continue;
+        };
+        for (int j = 0; j < 2 * r; ++j) prepare(j);
+        // Per pixel, four lanes sum the samples of every cell around it; they are added last.
+        b.lanes.resize(size_t(per) + 1);
+        Lane4* lw = b.lanes.data();
+        Lane4* la = lw + 1;
+        for (int j = r; j < r + bhgt; ++j) {
+            prepare(j + r);
+            for (int i = r; i < r + bwid; ++i) {
+                if (!b.needed[size_t(j) * pw + size_t(i)]) continue;
                 bool any = false;
-                std::fill(lw, lw + size_t(per + 1) * n, 0.0f);
-                for (int v = j - ry; v <= j + ry; ++v)
-                    for (int u = i - rx; u <= i + rx; ++u) {
-                        const size_t cell = size_t(v) * size_t(b.pw) + size_t(u);
-                        const float* W = &b.weights[cell * size_t(perCell) * n];
-                        const int dx = i - u + rx, dy = j - v + ry;   // this pixel's weight rows
-                        if (separable) {
-                            const float* wx = W + size_t(dx) * n;
-                            const float* wy = W + size_t(nX + dy) * n;
-                            for (size_t s = 0; s < n; ++s) w[s] = wx[s] * wy[s];
-                        } else {
-                            const float* w2 = W + size_t(dy * nX + dx) * n;
-                            for (size_t s = 0; s < n; ++s) w[s] = w2[s];
-                        }
-                        for (size_t s = 0; s < n; ++s) lw[s] += w[s];
-                        if (!b.touched[cell]) continue;
-                        any = true;
-                        const float* V = &b.values[cell * size_t(per) * n];
-                        for (int c = 0; c < per; ++c) {
-                            float* lc = la + size_t(c) * n;
-                            const float* vc = V + size_t(c) * n;
-                            for (size_t s = 0; s < n; ++s) lc[s] += w[s] * vc[s];
+                std::fill(lw, lw + per + 1, Lane4{0, 0, 0, 0});
+                for (int v = j - r; v <= j + r; ++v)
+                    for (int u = i - r; u <= i + r; ++u) {
+                        const float* W = weightsOf(u, v);
+                        const int dx = i - u + r, dy = j - v + r;   // this pixel's weight rows
+                        const bool lit = touched(u, v);
+                        any = any || lit;
+                        const float* V = lit ? valuesOf(u, v) : nullptr;
+                        for (size_t l = 0; l < n; l += kLanes) {
+                            if (separable)
+                                weighLanes(W + size_t(dx) * n + l, W + size_t(nX + dy) * n + l, V ? V + l : nullptr, n,
+                                           per, lw, la);
+                            else
+                                weighLanes(W + size_t(dy * nX + dx) * n + l, nullptr, V ? V + l : nullptr, n, per, lw, la);
                         }
                     }
                 if (!any) continue;
-                const size_t at = size_t(j - margin) * size_t(bwid) + size_t(i - margin);
-                float sum = 0;
-                for (size_t s = 0; s < n; ++s) sum += lw[s];
-                b.wsum[at] = sum;
-                for (int c = 0; c < per; ++c) {
-                    float t = 0;
-                    for (size_t s = 0; s < n; ++s) t += la[size_t(c) * n + s];
-                    b.acc[at * size_t(per) + size_t(c)] = t;
-                }
+                const size_t at = size_t(j - r) * size_t(bwid) + size_t(i - r);
+                b.wsum[at] = total(*lw);
+                for (int c = 0; c < per; ++c) b.acc[at * size_t(per) + size_t(c)] = total(la[c]);
             }
+        }
     }
 
     // The pixels of the bucket: filtered colour, alpha and outputs, and the depth filter
@@ -1486,10 +1546,10 @@ struct Hider::Impl {
                 const size_t base = (size_t(py - b.py0) * size_t(b.pw) + size_t(px - b.px0)) * size_t(spp);
                 const float* d = &b.depth[base];
                 float z;
-                if (opt.depthFilter == "max") {
+                if (depthFilter == DepthFilter::Max) {
                     z = 0;
                     for (int s = 0; s < spp; ++s) z = std::max(z, d[s]);
-                } else if (opt.depthFilter == "average") {
+                } else if (depthFilter == DepthFilter::Average) {
                     double sum = 0;
                     int cnt = 0;
                     for (int s = 0; s < spp; ++s)
@@ -1605,7 +1665,11 @@ bool Hider::render(FrameBuffer& out, void (*progress)(int, void*), void* user) {
     im.farZ = cam.farClip;
     im.eyeZ = cam.perspective ? std::min(im.nearZ, 1e-4f) : -kInf;
     im.motion = cam.shutter[1] > cam.shutter[0];
-    im.midpoint = im.opt.depthFilter == "midpoint";
+    im.depthFilter = opt.depthFilter == "max"        ? Impl::DepthFilter::Max
+                     : opt.depthFilter == "average"  ? Impl::DepthFilter::Average
+                     : opt.depthFilter == "midpoint" ? Impl::DepthFilter::Midpoint
+                                                     : Impl::DepthFilter::Min;
+    im.midpoint = im.depthFilter == Impl::DepthFilter::Midpoint;
 
     // The frame buffer: Ci, a, z, then the output variables the displays ask for.
     out = FrameBuffer();

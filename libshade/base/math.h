@@ -17,6 +17,16 @@ constexpr float kPi = 3.14159265358979323846f;
 inline float radians(float degrees) { return degrees * (kPi / 180.0f); }
 inline float degrees(float radians) { return radians * (180.0f / kPi); }
 inline float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+// The splitmix64 finaliser: a well-mixed 64-bit hash of x.
+inline uint64_t hash64(uint64_t x) {
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+}
+// A hash as a float in [0, 1) (its top 24 bits).
+inline float hashToUnit(uint64_t h) { return float(h >> 40) * (1.0f / 16777216.0f); }
+
 // x rounded to the nearest integer (halves away from zero) and clamped to the integers
 // [lo, hi]; NaN gives lo. Without a call into libm (the baseline x86-64 has no rounding
 // instruction), for quantising pixels.

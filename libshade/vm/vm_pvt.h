@@ -333,13 +333,7 @@ bool copyParam(Exec& ex, const Reg& dst, const SloSymbol& dsym, const Param& p);
 // RSL's safe arithmetic: division by zero gives 0 (documented in docs/rsl.md).
 inline float safeDiv(float a, float b) { return b != 0.0f ? a / b : 0.0f; }
 
-// The splitmix64 finaliser: a well-mixed 64-bit hash of x.
-inline uint64_t hash64(uint64_t x) {
-    x += 0x9e3779b97f4a7c15ull;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-    return x ^ (x >> 31);
-}
-inline float hashToUnit(uint64_t h) { return float(h >> 40) * (1.0f / 16777216.0f); }
+using ribbon::hash64;       // libshade/base/math.h
+using ribbon::hashToUnit;
 
 }  // namespace ribbon::vm
