@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 
 namespace ribbon {
 
@@ -278,7 +279,8 @@ bool writeDisplays(const FrameBuffer& fb, const Camera& camera, const RenderOpti
         if (ext == "png" && !quantize) format = ImageData::Type::UInt16;
         if (driver == "zfile" || driver == "shadow" || (ext == "exr" && d.mode == "z")) format = ImageData::Type::Float;
         int w = fb.width, h = fb.height;
-        std::vector<float> pixels(size_t(w) * size_t(h) * size_t(nc));
+        // Not zeroed first: every value is written below, by the threads that fill it.
+        std::unique_ptr<float[]> pixels(new float[size_t(w) * size_t(h) * size_t(nc)]);
         std::vector<int> offsets;   // of the picked values in a frame buffer pixel
         for (const auto& [ch, k] : picks) offsets.push_back(ch->offset + k);
         tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
@@ -304,7 +306,7 @@ bool writeDisplays(const FrameBuffer& fb, const Camera& camera, const RenderOpti
             if (names[size_t(c)] == "Z") im.zChannel = c;
         }
         im.type = format;
-        im.pixels = pixels.data();
+        im.pixels = pixels.get();
         im.x = fb.x0, im.y = fb.y0, im.fullWidth = camera.xres, im.fullHeight = camera.yres;
         im.pixelAspect = camera.pixelAspect;
         for (const auto& p : d.params)

@@ -2,6 +2,7 @@
 // covered area of a disk, thread-count independence, motion blur conserving area.
 #include "libgeom/curves.h"
 #include "libgeom/quadrics.h"
+#include "libri/render/filters.h"
 #include "libri/render/hider.h"
 #include "libri/render/procedurals.h"
 #include "libri/render/services.h"
@@ -308,4 +309,30 @@ TEST(Hider, TinyPointsCoverTheirDiscs) {
     FrameBuffer fb = w.render();
     double exact = 48 * 48 * kPi * 0.3 * 0.3;
     EXPECT_NEAR(alphaSum(fb), exact, exact * 0.03);
+}
+
+// The hider weighs samples by the two factors of a separable filter's table: their product
+// must be the table's weight, inside the support, at its edges and outside it.
+TEST(FilterTable, SeparableFactorsGiveTheTableWeights) {
+    for (const char* name : {"box", "triangle", "gaussian", "sinc", "separable-catmull-rom", "mitchell", "disk"}) {
+        ribbon::FilterTable table(ribbon::findPixelFilter(name), 3.0f, 2.0f);
+        if (std::string(name) == "disk") {
+            EXPECT_FALSE(table.separable()) << name;
+            continue;
+        }
+        if (!table.separable()) continue;   // a radial form of the filter
+        const float rx = table.radiusX(), ry = table.radiusY();
+        float largest = 0;
+        for (int j = -40; j <= 40; ++j)
+            for (int i = -40; i <= 40; ++i) largest = std::max(largest, std::fabs(table.weight(rx * i / 37.0f, ry * j / 37.0f)));
+        for (int j = -40; j <= 40; ++j)
+            for (int i = -40; i <= 40; ++i) {
+                const float dx = rx * float(i) / 37.0f, dy = ry * float(j) / 37.0f;
+                EXPECT_NEAR(table.weightX(dx) * table.weightY(dy), table.weight(dx, dy), 2e-5f * largest)
+                    << name << " at " << dx << ", " << dy;
+            }
+        for (float edge : {rx, -rx, std::nextafter(rx, 0.0f), std::nextafter(-rx, 0.0f)})
+            EXPECT_EQ(table.weightX(edge) == 0, table.weight(edge, 0) == 0) << name << " at the edge " << edge;
+    }
+    EXPECT_TRUE(ribbon::FilterTable(ribbon::findPixelFilter("gaussian"), 2, 2).separable());
 }

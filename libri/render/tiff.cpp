@@ -94,6 +94,7 @@ bool writeTiff(const TiffImage& im, const std::string& path, std::string& error)
     write(header, 8);
 
     // Strips are converted (and compressed) in parallel, then written in order.
+    const bool predict = im.compress && im.type != TiffImage::Type::Float;
     std::vector<std::vector<uint8_t>> packedStrips(static_cast<size_t>(strips));
     std::atomic<bool> compressed{true};
     tbb::parallel_for(tbb::blocked_range<int>(0, strips), [&](const tbb::blocked_range<int>& range) {
@@ -114,6 +115,25 @@ bool writeTiff(const TiffImage& im, const std::string& path, std::string& error)
                 }
             }
             size_t n = values * size_t(bytesPerSample);
+            if (predict) {
+                // Horizontal differencing (TIFF predictor 2): each integer sample minus the
+                // one of the same channel to its left, modulo 2^bits, from the right end.
+                const size_t row = size_t(im.width) * size_t(im.channels), ch = size_t(im.channels);
+                for (int y = 0; y < rows; ++y) {
+                    if (bytesPerSample == 1) {
+                        uint8_t* p = &raw[size_t(y) * row];
+                        for (size_t i = row - 1; i >= ch; --i) p[i] = uint8_t(p[i] - p[i - ch]);
+                    } else {
+                        uint8_t* p = &raw[2 * size_t(y) * row];
+                        for (size_t i = row - 1; i >= ch; --i) {
+                            uint16_t a, b;
+                            std::memcpy(&a, &p[2 * i], 2), std::memcpy(&b, &p[2 * (i - ch)], 2);
+                            a = uint16_t(a - b);
+                            std::memcpy(&p[2 * i], &a, 2);
+                        }
+                    }
+                }
+            }
             std::vector<uint8_t>& out = packedStrips[size_t(s)];
             if (!im.compress) {
                 out.assign(raw.begin(), raw.begin() + std::ptrdiff_t(n));
@@ -121,7 +141,9 @@ bool writeTiff(const TiffImage& im, const std::string& path, std::string& error)
             }
             out.resize(compressBound(uLong(n)));
             uLongf len = uLongf(out.size());
-            if (compress2(out.data(), &len, raw.data(), uLong(n), 4) != Z_OK) compressed = false;
+            // Level 1: the fastest; with the predictor the files are still smaller than
+            // level 4 gave without it.
+            if (compress2(out.data(), &len, raw.data(), uLong(n), 1) != Z_OK) compressed = false;
             out.resize(len);
         }
     });
@@ -163,6 +185,7 @@ bool writeTiff(const TiffImage& im, const std::string& path, std::string& error)
     }
     entries.push_back(shorts(296, {2}));
     entries.push_back(ascii(305, im.software));
+    if (predict) entries.push_back(shorts(317, {2}));
     if (im.channels > colours) {
         std::vector<uint16_t> extra;
         for (int c = colours; c < im.channels; ++c) extra.push_back(c == im.alphaChannel ? 1 : 0);

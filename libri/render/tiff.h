@@ -1,8 +1,9 @@
 // A TIFF writer of our own for the images a render writes most: scan-line strips, one
 // sample type for every channel (8- or 16-bit unsigned, or 32-bit float), Adobe deflate
-// compression through zlib, associated alpha, a data window inside a larger full image
-// (crop windows), and the camera matrices of depth maps in the tags PRMan and
-// OpenImageIO use (33306 world-to-camera, 33305 world-to-screen).
+// compression through zlib (integer samples with the horizontal predictor), associated
+// alpha, a data window inside a larger full image (crop windows), and the camera
+// matrices of depth maps in the tags PRMan and OpenImageIO use (33306 world-to-camera,
+// 33305 world-to-screen).
 //
 // It exists so that rendering to TIFF does not load OpenImageIO (whose 260 shared
 // libraries cost 0.2 s at every process start); other formats go through the image

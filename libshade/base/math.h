@@ -28,15 +28,14 @@ inline uint64_t hash64(uint64_t x) {
 inline float hashToUnit(uint64_t h) { return float(h >> 40) * (1.0f / 16777216.0f); }
 
 // x rounded to the nearest integer (halves away from zero) and clamped to the integers
-// [lo, hi]; NaN gives lo. Without a call into libm (the baseline x86-64 has no rounding
-// instruction), for quantising pixels.
+// [lo, hi] (|lo|, |hi| < 2^23); NaN gives lo. Without branches or a call into libm (the
+// baseline x86-64 has no rounding instruction), for quantising pixels.
 inline float roundClamped(float x, float lo, float hi) {
-    if (!(x > lo)) return lo;
-    if (x >= hi) return hi;
-    float a = x < 0 ? -x : x;
-    float r = float(int64_t(a));
-    if (a - r >= 0.5f) r += 1;
-    return x < 0 ? -r : r;
+    x = x > lo ? x : lo;   // NaN too
+    x = x < hi ? x : hi;
+    const float t = float(int64_t(x));   // toward zero
+    const float f = x - t;                // exact
+    return t + (f >= 0.5f ? 1.0f : 0.0f) - (f <= -0.5f ? 1.0f : 0.0f);
 }
 inline float lerpf(float a, float b, float t) { return a + (b - a) * t; }
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 using namespace ribbon;
 
 static void expectNear(const Vec3& a, const Vec3& b, float eps = 1e-5f) {
@@ -75,4 +78,30 @@ TEST(Math, SkewTurnsFirstAxisByTheAngle) {
 TEST(Math, NormalizeZeroStaysZero) {
     EXPECT_EQ(normalize(Vec3()), Vec3());
     expectNear(normalize(Vec3(3, 0, 4)), {0.6f, 0, 0.8f});
+}
+
+TEST(Math, RoundClampedIsRoundThenClampWithNanAtTheLowEnd) {
+    // Every quarter step over the range, the halves, and values beside them.
+    for (int i = -4000; i <= 4000; ++i) {
+        const float x = float(i) * 0.25f;
+        for (float v : {x, std::nextafter(x, -1e9f), std::nextafter(x, 1e9f)}) {
+            const float expected = std::min(std::max(std::round(v), -300.0f), 300.0f);
+            EXPECT_EQ(ribbon::roundClamped(v, -300.0f, 300.0f), expected) << v;
+        }
+    }
+    EXPECT_EQ(ribbon::roundClamped(0.49999997f, 0.0f, 255.0f), 0.0f);
+    EXPECT_EQ(ribbon::roundClamped(254.5f, 0.0f, 255.0f), 255.0f);
+    EXPECT_EQ(ribbon::roundClamped(1e30f, 0.0f, 255.0f), 255.0f);
+    EXPECT_EQ(ribbon::roundClamped(-1e30f, 0.0f, 255.0f), 0.0f);
+    EXPECT_EQ(ribbon::roundClamped(std::nanf(""), 0.0f, 255.0f), 0.0f);
+}
+
+TEST(Math, Hash64IsTheSplitmixFinaliser) {
+    // Reference values of the splitmix64 generator seeded with 0 (its first outputs are
+    // the finaliser of 1, 2, ... times the golden gamma, which hash64 adds itself).
+    EXPECT_EQ(ribbon::hash64(0), 0xe220a8397b1dcdafull);
+    EXPECT_EQ(ribbon::hash64(0x9e3779b97f4a7c15ull), 0x6e789e6aa1b965f4ull);
+    const float u = ribbon::hashToUnit(ribbon::hash64(12345));
+    EXPECT_GE(u, 0.0f);
+    EXPECT_LT(u, 1.0f);
 }
