@@ -164,7 +164,11 @@ def best_of(runs, render, key="wall_seconds"):
     """Calls `render()` `runs` times; returns the run with the least `key` (wall_seconds
     or cpu_seconds), with every run's figures (`wall_seconds_all`, `cpu_seconds_all`,
     `peak_rss_mb_all`, `other_load_all`) and the medians (`wall_seconds_median`, `cpu_seconds_median`)."""
-    results = [render() for _ in range(max(1, runs))]
+    return best_of_results([render() for _ in range(max(1, runs))], key)
+
+
+def best_of_results(results, key="wall_seconds"):
+    """best_of over runs already made (a list of run_ribbon results)."""
     best = dict(min(results, key=lambda r: r[key]))
     for name in ("wall_seconds", "cpu_seconds"):
         values = [r[name] for r in results]

@@ -2,11 +2,12 @@
 """bench/render: whole renders of the shared benchmark scenes, with peers' times beside them.
 
 Renders simple.rib, displaced.rib and manyspheres.rib (../shared/bench/scenes: 640x480,
-PixelSamples 4 4, standard shaders) with `ribbon -t 1` and `-t 2`, keeps the best of
---runs runs of each, and writes JSON: wall seconds (best, median, every run), the
+PixelSamples 4 4, standard shaders) with `ribbon -t 1` and `-t 2` in turn, --runs times
+each, keeps the best of each, and writes JSON: wall seconds (best, median, every run), the
 `-stats` counters and per-phase thread times of the best run, micropolygons per second,
-the peak resident memory, the two-thread speedup and the ratio of our one-thread time to
-the peers' (Pixie 2.2.6, Aqsis 1.8.4). Then renders manyspheres.rib at 3840x2160 (4K)
+the peak resident memory, the two-thread speedup (of the bests, and the median of the
+runs made side by side) and the ratio of our one-thread time to the peers' (Pixie 2.2.6,
+Aqsis 1.8.4). Then renders manyspheres.rib at 3840x2160 (4K)
 once with two threads and records its peak memory, the bound docs/benchmarks.md states.
 
 Wall seconds are the whole process (start-up, RIB parsing, shader loading, rendering,
@@ -17,11 +18,12 @@ are kept beside them. Peak memory is ribbon's own peak resident set (VmHWM, whic
 import argparse
 import os
 import re
+import statistics
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "pylib"))
-from ribbonbench import (BenchError, best_of, find_tool, machine_description, run_ribbon,  # noqa: E402
-                         wait_for_quiet, write_json)
+from ribbonbench import (BenchError, best_of, best_of_results, find_tool, machine_description,  # noqa: E402
+                         run_ribbon, wait_for_quiet, write_json)
 
 SOURCE = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 SCENES = ("simple", "displaced", "manyspheres")
@@ -71,13 +73,22 @@ def summarise(run):
 
 
 def bench_scene(ribbon, rib, work, runs, timeout, quiet_wait):
+    """One and two threads, run in turn (the order swapped every time) so that a change in
+    the machine's load reaches both alike: the best run of each, and the speedup both as
+    the ratio of the bests and as the median of the ratios of the runs made together."""
     os.makedirs(work, exist_ok=True)
     out = {}
-    for threads in (1, 2):
-        def render():
+    made = {1: [], 2: []}
+    pairs = []
+    for i in range(max(1, runs)):
+        got = {}
+        for threads in ((1, 2) if i % 2 == 0 else (2, 1)):
             wait_for_quiet(quiet_wait)
-            return run_ribbon(ribbon, rib, threads, work, timeout)
-        best = best_of(runs, render)
+            got[threads] = run_ribbon(ribbon, rib, threads, work, timeout)
+            made[threads].append(got[threads])
+        pairs.append(got[1]["wall_seconds"] / got[2]["wall_seconds"])
+    for threads in (1, 2):
+        best = best_of_results(made[threads])
         out[f"threads_{threads}"] = summarise(best)
         print(f"  -t {threads}: best {best['wall_seconds']:.3f} s of {best['wall_seconds_all']}, "
               f"{best['stats']['micropolygons']} micropolygons, peak {best['peak_rss_mb']:.1f} MB, "
@@ -85,6 +96,8 @@ def bench_scene(ribbon, rib, work, runs, timeout, quiet_wait):
               flush=True)
     t1, t2 = out["threads_1"]["wall_seconds"], out["threads_2"]["wall_seconds"]
     out["speedup_2_threads"] = round(t1 / t2, 3)
+    out["speedup_2_threads_paired"] = [round(v, 3) for v in pairs]
+    out["speedup_2_threads_paired_median"] = round(statistics.median(pairs), 3)
     # Two threads on two cores need both: with other work running, the speedup is not ours.
     loads = [out[k]["other_load"] for k in ("threads_1", "threads_2")]
     out["quiet_machine"] = all(v is not None and v < 0.25 for v in loads)
@@ -138,7 +151,8 @@ def main():
             scene["ratio_to_peers_two_threads"] = {
                 peer: round(t2 / times[name], 3) for peer, times in PEERS_TWO_THREADS.items()}
             result["scenes"][name] = scene
-            print(f"  speedup {scene['speedup_2_threads']}x, vs peers (1 thread) "
+            print(f"  speedup {scene['speedup_2_threads']}x (paired median "
+                  f"{scene['speedup_2_threads_paired_median']}x), vs peers (1 thread) "
                   f"{scene['ratio_to_peers_one_thread']}", flush=True)
 
         if not args.no_4k:
