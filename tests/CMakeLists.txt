@@ -53,6 +53,14 @@ add_test(NAME render.book_ribs
 set_tests_properties(render.book_ribs PROPERTIES LABELS render
                      ENVIRONMENT "${RIBBON_TEST_ENV}" TIMEOUT 300)
 
+# Two threads give the pixels one gives, on a scene where grids of one primitive reach a
+# bucket in a different order every run.
+add_test(NAME render.threads_identical
+  COMMAND ${Python3_EXECUTABLE} ${RIBBON_TEST_TOOLS}/threads_test.py
+          --work ${CMAKE_CURRENT_BINARY_DIR}/threads)
+set_tests_properties(render.threads_identical PROPERTIES LABELS render
+                     ENVIRONMENT "${RIBBON_TEST_ENV}" TIMEOUT 300)
+
 # The book's ch. 16 plugin shaders through testshade, against the formulas (plugins/rsl).
 add_test(NAME plugins.book_shaders
   COMMAND ${Python3_EXECUTABLE} ${RIBBON_TEST_TOOLS}/book_plugins_test.py

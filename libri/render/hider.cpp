@@ -89,7 +89,8 @@ struct SampledGrid {
     // A trimmed surface (NuPatch with TrimCurve) tests every sample at its (u, v).
     std::shared_ptr<const Surface> trim;
     std::vector<float> u, v;
-    uint32_t id = 0;
+    uint32_t id = 0;                           // the primitive's
+    uint64_t path = 1;                         // the piece's split path: with id, unique
     int bx0 = 0, bx1 = 0, by0 = 0, by1 = 0;    // the buckets its raster bound reaches
     bool counted = false;                      // its bytes are in the hider's live count
     size_t bytes() const {
@@ -348,8 +349,8 @@ struct Hider::Impl {
     // geometry entirely behind it is hidden in this bucket.
     // Pixel depths are brought up to date here, not at every sample insertion.
     float occluderDepth(Buffer& b, float x0, float x1, float y0, float y1) const {
-        int i0 = std::max(0, int(std::floor(x0)) - b.px0), i1 = std::min(b.pw - 1, int(std::floor(x1)) - b.px0);
-        int j0 = std::max(0, int(std::floor(y0)) - b.py0), j1 = std::min(b.ph - 1, int(std::floor(y1)) - b.py0);
+        int i0 = std::max(0, floorToInt(x0) - b.px0), i1 = std::min(b.pw - 1, floorToInt(x1) - b.px0);
+        int j0 = std::max(0, floorToInt(y0) - b.py0), j1 = std::min(b.ph - 1, floorToInt(y1) - b.py0);
         if (i0 > i1 || j0 > j1) return kInf;
         float d = 0;
         for (int j = j0; j <= j1; ++j)
@@ -472,8 +473,11 @@ struct Hider::Impl {
                     xmin -= maxCoc, xmax += maxCoc, ymin -= maxCoc, ymax += maxCoc;
                 }
                 if (xmax < bx0 || xmin >= bx1 || ymax < by0 || ymin >= by1) continue;
-                // Constant shading: the micropolygon's colour is the mean of its corners.
-                if (!g.smooth) {
+                // Constant shading: the micropolygon's colour is the mean of its corners,
+                // worked out at its first visible sample.
+                bool averaged = g.smooth;
+                auto average = [&] {
+                    averaged = true;
                     for (int c = 0; c < 3; ++c) {
                         Cm[size_t(c)] = 0.25f * (g.C[size_t(c * n + vi[0])] + g.C[size_t(c * n + vi[1])] +
                                                  g.C[size_t(c * n + vi[2])] + g.C[size_t(c * n + vi[3])]);
@@ -483,9 +487,9 @@ struct Hider::Impl {
                     for (int c = 0; c < aovFloats; ++c)
                         Am[size_t(c)] = 0.25f * (g.aov[size_t(c * n + vi[0])] + g.aov[size_t(c * n + vi[1])] +
                                                  g.aov[size_t(c * n + vi[2])] + g.aov[size_t(c * n + vi[3])]);
-                }
-                int pi0 = std::max(b.px0, int(std::floor(xmin))), pi1 = std::min(b.px0 + b.pw - 1, int(std::floor(xmax)));
-                int pj0 = std::max(b.py0, int(std::floor(ymin))), pj1 = std::min(b.py0 + b.ph - 1, int(std::floor(ymax)));
+                };
+                int pi0 = std::max(b.px0, floorToInt(xmin)), pi1 = std::min(b.px0 + b.pw - 1, floorToInt(xmax));
+                int pj0 = std::max(b.py0, floorToInt(ymin)), pj1 = std::min(b.py0 + b.ph - 1, floorToInt(ymax));
                 float ax[4] = {0, 0, 0, 0}, ay[4] = {0, 0, 0, 0}, az[4] = {0, 0, 0, 0};
                 QuadSetup quad{};
                 if (still) {
@@ -517,6 +521,7 @@ struct Hider::Impl {
                             }
                         if (cam.clipped(cam.fromRaster(x, y, z))) return;
                     }
+                    if (!averaged) average();
                     const float *Cp = Cm.data(), *Op = Om.data(), *Ap = Am.data();
                     float Cs[3], Os[3];
                     if (g.smooth) {
@@ -1092,6 +1097,7 @@ struct Hider::Impl {
         auto sg = std::make_shared<SampledGrid>();
         sg->nu = nu, sg->nv = nv;
         sg->id = uint32_t(t.prim->id);
+        sg->path = t.path;
         sg->smooth = attr.smoothShading;
         sg->matte = attr.matte;
         if (t.piece.surface->trimmed()) {
@@ -1581,8 +1587,12 @@ struct Hider::Impl {
             grids.swap(bs.grids);
             pieces.swap(bs.pieces);
         }
-        // Grids from earlier buckets first: they make the occlusion test stronger.
-        std::sort(grids.begin(), grids.end(), [](const auto& a, const auto& c) { return a->id < c->id; });
+        // Grids from earlier buckets first: they make the occlusion test stronger. The
+        // order is the grids' own (primitive, then split path), not the order the other
+        // buckets' workers handed them over in, so that a sample seeing two grids at the
+        // same depth takes the same one whatever the threads did.
+        std::sort(grids.begin(), grids.end(),
+                  [](const auto& a, const auto& c) { return a->id != c->id ? a->id < c->id : a->path < c->path; });
         for (const auto& g : grids) {
             auto timing = timer(RenderStats::Sample);
             sampleGrid(buf, *g);

@@ -17,6 +17,14 @@ constexpr float kPi = 3.14159265358979323846f;
 inline float radians(float degrees) { return degrees * (kPi / 180.0f); }
 inline float degrees(float radians) { return radians * (180.0f / kPi); }
 inline float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+// floor(v) as an int, clamped to +-1e9 (NaN gives -1e9), without a call into libm.
+inline int floorToInt(float v) {
+    v = v > -1e9f ? v : -1e9f;
+    v = v < 1e9f ? v : 1e9f;
+    const int i = int(v);
+    return i - int(float(i) > v);
+}
+
 // The splitmix64 finaliser: a well-mixed 64-bit hash of x.
 inline uint64_t hash64(uint64_t x) {
     x += 0x9e3779b97f4a7c15ull;
