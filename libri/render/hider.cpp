@@ -275,7 +275,7 @@ struct Hider::Impl {
         const size_t pixels = size_t(b.pw) * size_t(b.ph), ns = pixels * size_t(spp);
         const bool dof = cam.depthOfField(), timed = motion || dof;
         b.xy.resize(2 * ns + QuadSetup::Row::kWidth);   // a row test reads past a pixel's last sample
-        b.depth.assign(ns, kInf);
+        b.depth.assign(ns + QuadSetup::Row::kWidth, kInf);   // a row test reads past a pixel's last depth
         b.hit.resize(ns);
         b.trans.assign(ns, -1);
         if (timed) b.when.resize(3 * ns);
@@ -441,7 +441,9 @@ struct Hider::Impl {
         int nu = g.nu, nv = g.nv, n = nu * nv;
         bool moving = g.x.size() > 1;
         bool dof = !g.coc.empty();
-        const bool still = !moving && !dof;
+        // With the shutter closed (open == close), a moving grid is where it is at the
+        // shutter time for every sample (and the samples have no times of their own).
+        const bool still = (!moving || !motion) && !dof;
         const bool clipping = !cam.clipPlanes.empty();
         std::vector<float> Cm(3), Om(3), Am(size_t(std::max(aovFloats, 1)));
         float bx0 = float(b.px0), by0 = float(b.py0), bx1 = float(b.px0 + b.pw), by1 = float(b.py0 + b.ph);
@@ -451,7 +453,7 @@ struct Hider::Impl {
         QuadSetup::Row row;
         // The row test drops samples with a nearer opaque point, except for the "midpoint"
         // depth filter, which notes the surface behind (an array of infinities instead).
-        if (midpoint) b.noDepth.assign(b.depth.size() + QuadSetup::Row::kWidth, kInf);
+        if (midpoint && b.noDepth.size() < b.depth.size()) b.noDepth.assign(b.depth.size(), kInf);   // never written
         const float* depthLimit = midpoint ? b.noDepth.data() : b.depth.data();
         for (const SampledGrid::Block& blk : g.blocks) {
             if (blk.xmax < bx0 || blk.xmin >= bx1 || blk.ymax < by0 || blk.ymin >= by1) continue;
@@ -487,10 +489,33 @@ struct Hider::Impl {
                 int pi0 = std::max(b.px0, int(std::floor(xmin))), pi1 = std::min(b.px0 + b.pw - 1, int(std::floor(xmax)));
                 int pj0 = std::max(b.py0, int(std::floor(ymin))), pj1 = std::min(b.py0 + b.ph - 1, int(std::floor(ymax)));
                 float ax[4] = {0, 0, 0, 0}, ay[4] = {0, 0, 0, 0}, az[4] = {0, 0, 0, 0};
+                // The corners at time tt, moved by the lens position (lu, lv).
+                auto corners = [&](float tt, float lu, float lv) __attribute__((always_inline)) {
+                    size_t k0 = 0;
+                    while (k0 + 2 < g.times.size() && tt > g.times[k0 + 1]) ++k0;
+                    size_t k1 = moving ? std::min(k0 + 1, g.x.size() - 1) : 0;
+                    float f = 0;
+                    if (moving && g.times.size() > k0 + 1 && g.times[k1] > g.times[k0])
+                        f = clampf((tt - g.times[k0]) / (g.times[k1] - g.times[k0]), 0, 1);
+                    for (int k = 0; k < 4; ++k) {
+                        size_t v = size_t(vi[k]);
+                        ax[k] = g.x[k0][v] + f * (g.x[k1][v] - g.x[k0][v]);
+                        ay[k] = g.y[k0][v] + f * (g.y[k1][v] - g.y[k0][v]);
+                        az[k] = g.z[k0][v] + f * (g.z[k1][v] - g.z[k0][v]);
+                        if (dof) {
+                            ax[k] += lu * g.coc[v];
+                            ay[k] += lv * g.coc[v];
+                        }
+                    }
+                };
                 QuadSetup quad{};
                 if (still) {
-                    for (int k = 0; k < 4; ++k)
-                        ax[k] = g.x[0][size_t(vi[k])], ay[k] = g.y[0][size_t(vi[k])], az[k] = g.z[0][size_t(vi[k])];
+                    if (moving) {
+                        corners(cam.shutter[0], 0, 0);
+                    } else {
+                        for (int k = 0; k < 4; ++k)
+                            ax[k] = g.x[0][size_t(vi[k])], ay[k] = g.y[0][size_t(vi[k])], az[k] = g.z[0][size_t(vi[k])];
+                    }
                     quad.set(ax, ay);
                 }
                 // A sample si at (sxr, syr) inside the micropolygon at depth z, with the
@@ -547,22 +572,7 @@ struct Hider::Impl {
                                 // Vertices at the sample's time, moved by its lens position.
                                 const size_t si = first + size_t(s);
                                 const float* when = &b.when[3 * si];
-                                size_t k0 = 0;
-                                while (k0 + 2 < g.times.size() && when[0] > g.times[k0 + 1]) ++k0;
-                                size_t k1 = moving ? std::min(k0 + 1, g.x.size() - 1) : 0;
-                                float f = 0;
-                                if (moving && g.times.size() > k0 + 1 && g.times[k1] > g.times[k0])
-                                    f = clampf((when[0] - g.times[k0]) / (g.times[k1] - g.times[k0]), 0, 1);
-                                for (int k = 0; k < 4; ++k) {
-                                    size_t v = size_t(vi[k]);
-                                    ax[k] = g.x[k0][v] + f * (g.x[k1][v] - g.x[k0][v]);
-                                    ay[k] = g.y[k0][v] + f * (g.y[k1][v] - g.y[k0][v]);
-                                    az[k] = g.z[k0][v] + f * (g.z[k1][v] - g.z[k0][v]);
-                                    if (dof) {
-                                        ax[k] += when[1] * g.coc[v];
-                                        ay[k] += when[2] * g.coc[v];
-                                    }
-                                }
+                                corners(when[0], when[1], when[2]);
                                 float w[4];
                                 if (insideQuad(ax, ay, xs[s], ys[s], w))
                                     hit(si, xs[s], ys[s], w, w[0] * az[0] + w[1] * az[1] + w[2] * az[2] + w[3] * az[3], pixel);

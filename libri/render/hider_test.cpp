@@ -227,6 +227,25 @@ TEST(Hider, MotionBlurConservesCoverage) {
     EXPECT_EQ(still.pixel(45, 32)[3], 0.0f);
 }
 
+// Motion keys with the shutter closed (Shutter t t; 0 0 is the default): every sample
+// sees the primitive where it is at time t, a sharp disk of the right area.
+TEST(Hider, MotionKeysWithAClosedShutterRenderAtTheShutterTime) {
+    for (float t : {0.0f, 0.5f}) {
+        World w;
+        auto attr = whiteOrtho(w, 4);
+        w.scene.camera.shutter[0] = w.scene.camera.shutter[1] = t;
+        w.add(std::make_shared<Quadric>(Quadric::Kind::Disk, std::vector<float>{0, 0.25f, 360}), attr,
+              {Matrix4::translate({-0.3f, 0, 2}), Matrix4::translate({0.3f, 0, 2})}, {0, 1});
+        FrameBuffer fb = w.render();
+        double exact = kPi * 0.0625 * 32 * 32;
+        EXPECT_NEAR(alphaSum(fb), exact, exact * 0.01) << "shutter " << t;
+        const int centre = int(32 + 32 * (-0.3f + 0.6f * t));   // the disk's centre column
+        EXPECT_EQ(fb.pixel(centre, 32)[3], 1.0f) << "shutter " << t;
+        EXPECT_EQ(fb.pixel(centre - 10, 32)[3], 0.0f) << "shutter " << t;
+        EXPECT_EQ(fb.pixel(centre + 10, 32)[3], 0.0f) << "shutter " << t;
+    }
+}
+
 namespace {
 
 // A procedural stand-in: makes one disk of radius 0.5 and counts its expansions.
