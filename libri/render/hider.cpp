@@ -253,7 +253,7 @@ struct Hider::Impl {
         std::vector<uint8_t> needed;     // per pixel: its samples are filtered (scratch)
         std::vector<float> values;       // the same: its samples' resolved values (scratch)
         std::vector<Lane4> lanes;        // one pixel's sums, in four lanes (scratch)
-        std::vector<float> weights;      // per pixel of a ring of rows: its samples' filter weights (scratch)
+        std::vector<float> weights;      // per pixel of a ring of rows: its samples' separable filter weights (scratch)
         std::vector<TransNode> nodes;
         std::vector<float> aovPool;
         int bucketX0, bucketX1, bucketY0, bucketY1;   // the bucket's own pixels
@@ -1429,7 +1429,7 @@ struct Hider::Impl {
     // The filter. Every sample that matters (one that saw something, or one under the
     // filter of a pixel that did) is resolved once and weighed for each pixel it can
     // reach: by its column and row weights for a separable filter, else by the 2-D weight
-    // of each pixel. The arrays hold a cell's samples side by side (value c of sample s at
+    // of each pixel, computed as the pixel sums the cell. The arrays hold a cell's samples side by side (value c of sample s at
     // [c][s], padded to whole lanes with zeros), so each bucket pixel sums the cells
     // around it a lane of samples at a time. Cells are prepared a row at a time into a
     // ring of the 2 * margin + 1 rows the current pixel row needs, which keeps the
@@ -1443,7 +1443,10 @@ struct Hider::Impl {
         const int r = margin;   // the reach in pixels, both ways
         const int nX = 2 * r + 1, nY = 2 * r + 1;
         const bool separable = filter.separable();
-        const int perCell = separable ? nX + nY : nX * nY;   // weight rows
+        // Weight rows kept per cell: a separable filter's column and row weights serve
+        // every pixel around the cell; a 2-D weight serves one pixel once, so it is
+        // computed where it is summed (kept, they would take (2r + 1)^3 rows of cells).
+        const int perCell = separable ? nX + nY : 0;
         const size_t pw = size_t(b.pw);
         const size_t n = size_t((spp + kLanes - 1) / kLanes * kLanes);   // a row, in whole lanes
         auto touched = [&](int i, int j) { return b.touched[size_t(j) * pw + size_t(i)] != 0; };
@@ -1471,22 +1474,16 @@ struct Hider::Impl {
             for (int i = 0; i < b.pw; ++i) {
                 const size_t cell = size_t(j) * pw + size_t(i);
                 if (!b.needed[cell]) continue;
-                const float* xs = &b.xy[2 * cell * size_t(spp)];
-                const float* ys = xs + spp;
-                float* W = weightsOf(i, j);
-                // Pixel (i - r + d) of the buffer is weight row d of the cell.
-                const float cx = float(b.px0 + i - r) + 0.5f, cy = float(b.py0 + j - r) + 0.5f;
                 if (separable) {
+                    const float* xs = &b.xy[2 * cell * size_t(spp)];
+                    const float* ys = xs + spp;
+                    float* W = weightsOf(i, j);
+                    // Pixel (i - r + d) of the buffer is weight row d of the cell.
+                    const float cx = float(b.px0 + i - r) + 0.5f, cy = float(b.py0 + j - r) + 0.5f;
                     for (int d = 0; d < nX; ++d)
                         for (int s = 0; s < spp; ++s) W[size_t(d) * n + size_t(s)] = filter.weightX(xs[s] - (cx + float(d)));
                     for (int d = 0; d < nY; ++d)
                         for (int s = 0; s < spp; ++s) W[size_t(nX + d) * n + size_t(s)] = filter.weightY(ys[s] - (cy + float(d)));
-                } else {
-                    for (int dy = 0; dy < nY; ++dy)
-                        for (int dx = 0; dx < nX; ++dx)
-                            for (int s = 0; s < spp; ++s)
-                                W[size_t(dy * nX + dx) * n + size_t(s)] =
-                                    filter.weight(xs[s] - (cx + float(dx)), ys[s] - (cy + float(dy)));
                 }
                 if (!b.touched[cell]) continue;
                 float* V = valuesOf(i, j);
@@ -1501,28 +1498,34 @@ struct Hider::Impl {
         b.lanes.resize(size_t(per) + 1);
         Lane4* lw = b.lanes.data();
         Lane4* la = lw + 1;
+        std::vector<float> pair(n, 0.0f);   // a cell's 2-D weights for one pixel (zero padded)
         for (int j = r; j < r + bhgt; ++j) {
             prepare(j + r);
             for (int i = r; i < r + bwid; ++i) {
                 if (!b.needed[size_t(j) * pw + size_t(i)]) continue;
                 bool any = false;
+                for (int v = j - r; v <= j + r && !any; ++v)
+                    for (int u = i - r; u <= i + r && !any; ++u) any = touched(u, v);
+                if (!any) continue;
                 std::fill(lw, lw + per + 1, Lane4{0, 0, 0, 0});
+                const float cx = float(b.px0 + i) + 0.5f, cy = float(b.py0 + j) + 0.5f;   // the pixel's centre
                 for (int v = j - r; v <= j + r; ++v)
                     for (int u = i - r; u <= i + r; ++u) {
-                        const float* W = weightsOf(u, v);
-                        const int dx = i - u + r, dy = j - v + r;   // this pixel's weight rows
-                        const bool lit = touched(u, v);
-                        any = any || lit;
-                        const float* V = lit ? valuesOf(u, v) : nullptr;
-                        for (size_t l = 0; l < n; l += kLanes) {
-                            if (separable)
+                        const float* V = touched(u, v) ? valuesOf(u, v) : nullptr;
+                        if (separable) {
+                            const float* W = weightsOf(u, v);
+                            const int dx = i - u + r, dy = j - v + r;   // this pixel's weight rows
+                            for (size_t l = 0; l < n; l += kLanes)
                                 weighLanes(W + size_t(dx) * n + l, W + size_t(nX + dy) * n + l, V ? V + l : nullptr, n,
                                            per, lw, la);
-                            else
-                                weighLanes(W + size_t(dy * nX + dx) * n + l, nullptr, V ? V + l : nullptr, n, per, lw, la);
+                            continue;
                         }
+                        const float* xs = &b.xy[2 * (size_t(v) * pw + size_t(u)) * size_t(spp)];
+                        const float* ys = xs + spp;
+                        for (int s = 0; s < spp; ++s) pair[size_t(s)] = filter.weight(xs[s] - cx, ys[s] - cy);
+                        for (size_t l = 0; l < n; l += kLanes)
+                            weighLanes(pair.data() + l, nullptr, V ? V + l : nullptr, n, per, lw, la);
                     }
-                if (!any) continue;
                 const size_t at = size_t(j - r) * size_t(bwid) + size_t(i - r);
                 b.wsum[at] = total(*lw);
                 for (int c = 0; c < per; ++c) b.acc[at * size_t(per) + size_t(c)] = total(la[c]);

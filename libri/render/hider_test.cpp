@@ -1,5 +1,6 @@
 // The REYES hider against analytic images: a Lambert sphere under a distant light, the
-// covered area of a disk, thread-count independence, motion blur conserving area.
+// covered area of a disk, thread-count independence, motion blur conserving area, a
+// closed shutter, a wide filter that is not separable.
 #include "libgeom/curves.h"
 #include "libgeom/quadrics.h"
 #include "libri/render/filters.h"
@@ -9,6 +10,8 @@
 #include "libshade/vm/vm_test_util.h"
 
 #include <gtest/gtest.h>
+
+#include <sys/resource.h>
 
 #include <cmath>
 
@@ -354,4 +357,34 @@ TEST(FilterTable, SeparableFactorsGiveTheTableWeights) {
             EXPECT_EQ(table.weightX(edge) == 0, table.weight(edge, 0) == 0) << name << " at the edge " << edge;
     }
     EXPECT_TRUE(ribbon::FilterTable(ribbon::findPixelFilter("gaussian"), 2, 2).separable());
+}
+
+// A wide filter that is not separable (disk 24 x 24, a reach of 12 pixels) with 16 x 16
+// samples over a white disk larger than the view and its margin: every pixel is white
+// and opaque, and the filter's memory stays small (each 2-D weight serves one pixel once,
+// so the hider does not keep (2 * 12 + 1)^3 rows of 256 weights per bucket: 640 MB).
+TEST(Hider, WideFilterThatIsNotSeparable) {
+    World w;
+    orthoCamera(w.scene.camera, 16);
+    w.scene.options.pixelSamples[0] = w.scene.options.pixelSamples[1] = 16;
+    w.scene.options.filter.name = "disk";
+    w.scene.options.filter.width[0] = w.scene.options.filter.width[1] = 24;
+    w.scene.options.bucketSize[0] = w.scene.options.bucketSize[1] = 16;
+    w.scene.options.threads = 1;
+    auto attr = std::make_shared<ObjectAttributes>();
+    attr->surface = w.shader(constantShader());
+    ASSERT_FALSE(ribbon::FilterTable(ribbon::findPixelFilter("disk"), 24, 24).separable());
+    rusage before{};
+    getrusage(RUSAGE_SELF, &before);
+    w.add(std::make_shared<Quadric>(Quadric::Kind::Disk, std::vector<float>{0, 6, 360}), attr,
+          {Matrix4::translate({0, 0, 2})});
+    FrameBuffer fb = w.render();
+    rusage after{};
+    getrusage(RUSAGE_SELF, &after);
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) {
+            EXPECT_NEAR(fb.pixel(x, y)[0], 1.0f, 1e-5f) << x << ", " << y;
+            EXPECT_NEAR(fb.pixel(x, y)[3], 1.0f, 1e-5f) << x << ", " << y;
+        }
+    EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 150L * 1024) << "kB more at the peak";
 }
