@@ -254,7 +254,7 @@ struct Hider::Impl {
         std::vector<uint8_t> needed;     // per pixel: its samples are filtered (scratch)
         std::vector<float> values;       // the same: its samples' resolved values (scratch)
         std::vector<Lane4> lanes;        // one pixel's sums, in four lanes (scratch)
-        std::vector<float> weights;      // per pixel of a ring of rows: its samples' filter weights (scratch)
+        std::vector<float> weights;      // per pixel of a ring of rows: its samples' separable filter weights (scratch)
         std::vector<TransNode> nodes;
         std::vector<float> aovPool;
         int bucketX0, bucketX1, bucketY0, bucketY1;   // the bucket's own pixels
@@ -276,7 +276,7 @@ struct Hider::Impl {
         const size_t pixels = size_t(b.pw) * size_t(b.ph), ns = pixels * size_t(spp);
         const bool dof = cam.depthOfField(), timed = motion || dof;
         b.xy.resize(2 * ns + QuadSetup::Row::kWidth);   // a row test reads past a pixel's last sample
-        b.depth.assign(ns, kInf);
+        b.depth.assign(ns + QuadSetup::Row::kWidth, kInf);   // a row test reads past a pixel's last depth
         b.hit.resize(ns);
         b.trans.assign(ns, -1);
         if (timed) b.when.resize(3 * ns);
@@ -442,7 +442,9 @@ struct Hider::Impl {
         int nu = g.nu, nv = g.nv, n = nu * nv;
         bool moving = g.x.size() > 1;
         bool dof = !g.coc.empty();
-        const bool still = !moving && !dof;
+        // With the shutter closed (open == close), a moving grid is where it is at the
+        // shutter time for every sample (and the samples have no times of their own).
+        const bool still = (!moving || !motion) && !dof;
         const bool clipping = !cam.clipPlanes.empty();
         std::vector<float> Cm(3), Om(3), Am(size_t(std::max(aovFloats, 1)));
         float bx0 = float(b.px0), by0 = float(b.py0), bx1 = float(b.px0 + b.pw), by1 = float(b.py0 + b.ph);
@@ -452,7 +454,7 @@ struct Hider::Impl {
         QuadSetup::Row row;
         // The row test drops samples with a nearer opaque point, except for the "midpoint"
         // depth filter, which notes the surface behind (an array of infinities instead).
-        if (midpoint) b.noDepth.assign(b.depth.size() + QuadSetup::Row::kWidth, kInf);
+        if (midpoint && b.noDepth.size() < b.depth.size()) b.noDepth.assign(b.depth.size(), kInf);   // never written
         const float* depthLimit = midpoint ? b.noDepth.data() : b.depth.data();
         for (const SampledGrid::Block& blk : g.blocks) {
             if (blk.xmax < bx0 || blk.xmin >= bx1 || blk.ymax < by0 || blk.ymin >= by1) continue;
@@ -491,10 +493,33 @@ struct Hider::Impl {
                 int pi0 = std::max(b.px0, floorToInt(xmin)), pi1 = std::min(b.px0 + b.pw - 1, floorToInt(xmax));
                 int pj0 = std::max(b.py0, floorToInt(ymin)), pj1 = std::min(b.py0 + b.ph - 1, floorToInt(ymax));
                 float ax[4] = {0, 0, 0, 0}, ay[4] = {0, 0, 0, 0}, az[4] = {0, 0, 0, 0};
+                // The corners at time tt, moved by the lens position (lu, lv).
+                auto corners = [&](float tt, float lu, float lv) __attribute__((always_inline)) {
+                    size_t k0 = 0;
+                    while (k0 + 2 < g.times.size() && tt > g.times[k0 + 1]) ++k0;
+                    size_t k1 = moving ? std::min(k0 + 1, g.x.size() - 1) : 0;
+                    float f = 0;
+                    if (moving && g.times.size() > k0 + 1 && g.times[k1] > g.times[k0])
+                        f = clampf((tt - g.times[k0]) / (g.times[k1] - g.times[k0]), 0, 1);
+                    for (int k = 0; k < 4; ++k) {
+                        size_t v = size_t(vi[k]);
+                        ax[k] = g.x[k0][v] + f * (g.x[k1][v] - g.x[k0][v]);
+                        ay[k] = g.y[k0][v] + f * (g.y[k1][v] - g.y[k0][v]);
+                        az[k] = g.z[k0][v] + f * (g.z[k1][v] - g.z[k0][v]);
+                        if (dof) {
+                            ax[k] += lu * g.coc[v];
+                            ay[k] += lv * g.coc[v];
+                        }
+                    }
+                };
                 QuadSetup quad{};
                 if (still) {
-                    for (int k = 0; k < 4; ++k)
-                        ax[k] = g.x[0][size_t(vi[k])], ay[k] = g.y[0][size_t(vi[k])], az[k] = g.z[0][size_t(vi[k])];
+                    if (moving) {
+                        corners(cam.shutter[0], 0, 0);
+                    } else {
+                        for (int k = 0; k < 4; ++k)
+                            ax[k] = g.x[0][size_t(vi[k])], ay[k] = g.y[0][size_t(vi[k])], az[k] = g.z[0][size_t(vi[k])];
+                    }
                     quad.set(ax, ay);
                 }
                 // A sample si at (sxr, syr) inside the micropolygon at depth z, with the
@@ -552,22 +577,7 @@ struct Hider::Impl {
                                 // Vertices at the sample's time, moved by its lens position.
                                 const size_t si = first + size_t(s);
                                 const float* when = &b.when[3 * si];
-                                size_t k0 = 0;
-                                while (k0 + 2 < g.times.size() && when[0] > g.times[k0 + 1]) ++k0;
-                                size_t k1 = moving ? std::min(k0 + 1, g.x.size() - 1) : 0;
-                                float f = 0;
-                                if (moving && g.times.size() > k0 + 1 && g.times[k1] > g.times[k0])
-                                    f = clampf((when[0] - g.times[k0]) / (g.times[k1] - g.times[k0]), 0, 1);
-                                for (int k = 0; k < 4; ++k) {
-                                    size_t v = size_t(vi[k]);
-                                    ax[k] = g.x[k0][v] + f * (g.x[k1][v] - g.x[k0][v]);
-                                    ay[k] = g.y[k0][v] + f * (g.y[k1][v] - g.y[k0][v]);
-                                    az[k] = g.z[k0][v] + f * (g.z[k1][v] - g.z[k0][v]);
-                                    if (dof) {
-                                        ax[k] += when[1] * g.coc[v];
-                                        ay[k] += when[2] * g.coc[v];
-                                    }
-                                }
+                                corners(when[0], when[1], when[2]);
                                 float w[4];
                                 if (insideQuad(ax, ay, xs[s], ys[s], w))
                                     hit(si, xs[s], ys[s], w, w[0] * az[0] + w[1] * az[1] + w[2] * az[2] + w[3] * az[3], pixel);
@@ -1425,7 +1435,7 @@ struct Hider::Impl {
     // The filter. Every sample that matters (one that saw something, or one under the
     // filter of a pixel that did) is resolved once and weighed for each pixel it can
     // reach: by its column and row weights for a separable filter, else by the 2-D weight
-    // of each pixel. The arrays hold a cell's samples side by side (value c of sample s at
+    // of each pixel, computed as the pixel sums the cell. The arrays hold a cell's samples side by side (value c of sample s at
     // [c][s], padded to whole lanes with zeros), so each bucket pixel sums the cells
     // around it a lane of samples at a time. Cells are prepared a row at a time into a
     // ring of the 2 * margin + 1 rows the current pixel row needs, which keeps the
@@ -1439,7 +1449,10 @@ struct Hider::Impl {
         const int r = margin;   // the reach in pixels, both ways
         const int nX = 2 * r + 1, nY = 2 * r + 1;
         const bool separable = filter.separable();
-        const int perCell = separable ? nX + nY : nX * nY;   // weight rows
+        // Weight rows kept per cell: a separable filter's column and row weights serve
+        // every pixel around the cell; a 2-D weight serves one pixel once, so it is
+        // computed where it is summed (kept, they would take (2r + 1)^3 rows of cells).
+        const int perCell = separable ? nX + nY : 0;
         const size_t pw = size_t(b.pw);
         const size_t n = size_t((spp + kLanes - 1) / kLanes * kLanes);   // a row, in whole lanes
         auto touched = [&](int i, int j) { return b.touched[size_t(j) * pw + size_t(i)] != 0; };
@@ -1467,22 +1480,16 @@ struct Hider::Impl {
             for (int i = 0; i < b.pw; ++i) {
                 const size_t cell = size_t(j) * pw + size_t(i);
                 if (!b.needed[cell]) continue;
-                const float* xs = &b.xy[2 * cell * size_t(spp)];
-                const float* ys = xs + spp;
-                float* W = weightsOf(i, j);
-                // Pixel (i - r + d) of the buffer is weight row d of the cell.
-                const float cx = float(b.px0 + i - r) + 0.5f, cy = float(b.py0 + j - r) + 0.5f;
                 if (separable) {
+                    const float* xs = &b.xy[2 * cell * size_t(spp)];
+                    const float* ys = xs + spp;
+                    float* W = weightsOf(i, j);
+                    // Pixel (i - r + d) of the buffer is weight row d of the cell.
+                    const float cx = float(b.px0 + i - r) + 0.5f, cy = float(b.py0 + j - r) + 0.5f;
                     for (int d = 0; d < nX; ++d)
                         for (int s = 0; s < spp; ++s) W[size_t(d) * n + size_t(s)] = filter.weightX(xs[s] - (cx + float(d)));
                     for (int d = 0; d < nY; ++d)
                         for (int s = 0; s < spp; ++s) W[size_t(nX + d) * n + size_t(s)] = filter.weightY(ys[s] - (cy + float(d)));
-                } else {
-                    for (int dy = 0; dy < nY; ++dy)
-                        for (int dx = 0; dx < nX; ++dx)
-                            for (int s = 0; s < spp; ++s)
-                                W[size_t(dy * nX + dx) * n + size_t(s)] =
-                                    filter.weight(xs[s] - (cx + float(dx)), ys[s] - (cy + float(dy)));
                 }
                 if (!b.touched[cell]) continue;
                 float* V = valuesOf(i, j);
@@ -1497,28 +1504,34 @@ struct Hider::Impl {
         b.lanes.resize(size_t(per) + 1);
         Lane4* lw = b.lanes.data();
         Lane4* la = lw + 1;
+        std::vector<float> pair(n, 0.0f);   // a cell's 2-D weights for one pixel (zero padded)
         for (int j = r; j < r + bhgt; ++j) {
             prepare(j + r);
             for (int i = r; i < r + bwid; ++i) {
                 if (!b.needed[size_t(j) * pw + size_t(i)]) continue;
                 bool any = false;
+                for (int v = j - r; v <= j + r && !any; ++v)
+                    for (int u = i - r; u <= i + r && !any; ++u) any = touched(u, v);
+                if (!any) continue;
                 std::fill(lw, lw + per + 1, Lane4{0, 0, 0, 0});
+                const float cx = float(b.px0 + i) + 0.5f, cy = float(b.py0 + j) + 0.5f;   // the pixel's centre
                 for (int v = j - r; v <= j + r; ++v)
                     for (int u = i - r; u <= i + r; ++u) {
-                        const float* W = weightsOf(u, v);
-                        const int dx = i - u + r, dy = j - v + r;   // this pixel's weight rows
-                        const bool lit = touched(u, v);
-                        any = any || lit;
-                        const float* V = lit ? valuesOf(u, v) : nullptr;
-                        for (size_t l = 0; l < n; l += kLanes) {
-                            if (separable)
+                        const float* V = touched(u, v) ? valuesOf(u, v) : nullptr;
+                        if (separable) {
+                            const float* W = weightsOf(u, v);
+                            const int dx = i - u + r, dy = j - v + r;   // this pixel's weight rows
+                            for (size_t l = 0; l < n; l += kLanes)
                                 weighLanes(W + size_t(dx) * n + l, W + size_t(nX + dy) * n + l, V ? V + l : nullptr, n,
                                            per, lw, la);
-                            else
-                                weighLanes(W + size_t(dy * nX + dx) * n + l, nullptr, V ? V + l : nullptr, n, per, lw, la);
+                            continue;
                         }
+                        const float* xs = &b.xy[2 * (size_t(v) * pw + size_t(u)) * size_t(spp)];
+                        const float* ys = xs + spp;
+                        for (int s = 0; s < spp; ++s) pair[size_t(s)] = filter.weight(xs[s] - cx, ys[s] - cy);
+                        for (size_t l = 0; l < n; l += kLanes)
+                            weighLanes(pair.data() + l, nullptr, V ? V + l : nullptr, n, per, lw, la);
                     }
-                if (!any) continue;
                 const size_t at = size_t(j - r) * size_t(bwid) + size_t(i - r);
                 b.wsum[at] = total(*lw);
                 for (int c = 0; c < per; ++c) b.acc[at * size_t(per) + size_t(c)] = total(la[c]);
