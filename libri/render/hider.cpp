@@ -244,7 +244,6 @@ struct Hider::Impl {
         std::vector<float> when;
         std::vector<float> second;
         std::vector<uint64_t> hashes;    // one pixel's sample hashes (scratch)
-        std::vector<float> noDepth;      // infinities, for the "midpoint" row tests (scratch)
         std::vector<float> pixelDepth;   // per pixel: farthest opaque depth of its samples
         std::vector<uint8_t> depthStale; // per pixel: pixelDepth must be recomputed
         uint64_t hits = 0;               // samples that took a visible point
@@ -446,16 +445,16 @@ struct Hider::Impl {
         // shutter time for every sample (and the samples have no times of their own).
         const bool still = (!moving || !motion) && !dof;
         const bool clipping = !cam.clipPlanes.empty();
-        std::vector<float> Cm(3), Om(3), Am(size_t(std::max(aovFloats, 1)));
+        float Cm[3], Om[3];
+        std::vector<float> Am(size_t(std::max(aovFloats, 1)));
         float bx0 = float(b.px0), by0 = float(b.py0), bx1 = float(b.px0 + b.pw), by1 = float(b.py0 + b.ph);
         float maxCoc = 0;
         if (dof)
             for (float c : g.coc) maxCoc = std::max(maxCoc, std::fabs(c));
         QuadSetup::Row row;
         // The row test drops samples with a nearer opaque point, except for the "midpoint"
-        // depth filter, which notes the surface behind (an array of infinities instead).
-        if (midpoint && b.noDepth.size() < b.depth.size()) b.noDepth.assign(b.depth.size(), kInf);   // never written
-        const float* depthLimit = midpoint ? b.noDepth.data() : b.depth.data();
+        // depth filter, which notes the surface behind (in hit()).
+        const float* depthLimit = midpoint ? nullptr : b.depth.data();
         for (const SampledGrid::Block& blk : g.blocks) {
             if (blk.xmax < bx0 || blk.xmin >= bx1 || blk.ymax < by0 || blk.ymin >= by1) continue;
             if (g.cullHidden && blk.zmin > occluderDepth(b, blk.xmin, blk.xmax, blk.ymin, blk.ymax)) continue;
@@ -547,7 +546,7 @@ struct Hider::Impl {
                         if (cam.clipped(cam.fromRaster(x, y, z))) return;
                     }
                     if (!averaged) average();
-                    const float *Cp = Cm.data(), *Op = Om.data(), *Ap = Am.data();
+                    const float *Cp = Cm, *Op = Om, *Ap = Am.data();
                     float Cs[3], Os[3];
                     if (g.smooth) {
                         for (int c = 0; c < 3; ++c) {
@@ -578,9 +577,10 @@ struct Hider::Impl {
                                 const size_t si = first + size_t(s);
                                 const float* when = &b.when[3 * si];
                                 corners(when[0], when[1], when[2]);
-                                float w[4];
-                                if (insideQuad(ax, ay, xs[s], ys[s], w))
-                                    hit(si, xs[s], ys[s], w, w[0] * az[0] + w[1] * az[1] + w[2] * az[2] + w[3] * az[3], pixel);
+                                quad.set(ax, ay);
+                                if (!quad.test(xs + s, ys + s, 1, row, az, nullptr, -kInf, kInf)) continue;
+                                const float w[4] = {row.w[0][0], row.w[1][0], row.w[2][0], row.w[3][0]};
+                                hit(si, xs[s], ys[s], w, row.z[0], pixel);
                             }
                             continue;
                         }
@@ -594,7 +594,9 @@ struct Hider::Impl {
                         for (int iy = iy0; iy <= iy1; ++iy)
                             for (int c0 = ix0; c0 <= ix1; c0 += QuadSetup::Row::kWidth) {
                                 const int s0 = iy * sx + c0, count = std::min(QuadSetup::Row::kWidth, ix1 + 1 - c0);
-                                if (!quad.test(xs + s0, ys + s0, count, row, az, depthLimit + first + s0, nearZ, farZ)) continue;
+                                if (!quad.test(xs + s0, ys + s0, count, row, az, depthLimit ? depthLimit + first + s0 : nullptr,
+                                               nearZ, farZ))
+                                    continue;
                                 for (int c = 0; c < count; ++c) {
                                     if (!row.in[c]) continue;
                                     const float w[4] = {row.w[0][c], row.w[1][c], row.w[2][c], row.w[3][c]};
@@ -615,7 +617,6 @@ struct Hider::Impl {
     struct QuadSetup {
         struct Edge {
             float ox, oy, dx, dy, sign;
-            float at(float x, float y) const { return sign * (dx * (y - oy) - dy * (x - ox)); }
         };
         Edge e[5];   // 0-1, 1-2, 2-0 (the diagonal), 2-3, 3-0
         void set(const float* ax, const float* ay) {
@@ -627,30 +628,6 @@ struct Hider::Impl {
                 float qx = iFirst ? ax[j] : ax[i], qy = iFirst ? ay[j] : ay[i];
                 e[k] = {ox, oy, qx - ox, qy - oy, iFirst ? 1.0f : -1.0f};
             }
-        }
-        // Inside the triangle whose edge values are a, b, c: all of the sign of their sum.
-        static bool inside(float a, float b, float c) {
-            float d = a + b + c;
-            return (d > 0 && a >= 0 && b >= 0 && c >= 0) || (d < 0 && a <= 0 && b <= 0 && c <= 0);
-        }
-        // Barycentric weights from the five edge values (triangle a b c first).
-        static bool weightsOf(float e01, float e12, float e20, float e23, float e30, float w[4]) {
-            // Triangle a b c: weights of a, b, c are the edge functions of b-c, c-a, a-b.
-            if (inside(e12, e20, e01)) {
-                float d = e12 + e20 + e01;
-                w[0] = e12 / d, w[1] = e20 / d, w[2] = e01 / d, w[3] = 0;
-                return true;
-            }
-            // Triangle a c d: edges c-d, d-a and a-c (the diagonal, reversed).
-            if (inside(e23, e30, -e20)) {
-                float d = e23 + e30 - e20;
-                w[0] = e23 / d, w[1] = 0, w[2] = e30 / d, w[3] = -e20 / d;
-                return true;
-            }
-            return false;
-        }
-        bool weights(float x, float y, float w[4]) const {
-            return weightsOf(e[0].at(x, y), e[1].at(x, y), e[2].at(x, y), e[3].at(x, y), e[4].at(x, y), w);
         }
         // The edge values and depths of a row of samples, computed together (the loop
         // vectorises), and which of them are inside and nearer than a limit.
@@ -670,10 +647,15 @@ struct Hider::Impl {
             return out;
         }
         // Tests the first `count` (<= Row::kWidth) samples at xs, ys against the quad with
-        // corner depths az: inside, at a depth in [nearZ, farZ] and nearer than limit[c].
-        // True if any passes. Reads Row::kWidth values at each (the buffer is padded).
+        // corner depths az: inside one of its triangles (a b c first; inside a triangle is
+        // all three edge values of the sign of their sum), at a depth in [nearZ, farZ] and,
+        // unless limit is null, nearer than limit[c]. True if any passes. Reads
+        // Row::kWidth values at each (the buffers are padded). The one test of a sample
+        // against a micropolygon, still or moving.
         bool test(const float* xs, const float* ys, int count, Row& r, const float* az, const float* limit,
                   float nearZ, float farZ) const {
+            static const float kNoLimit[Row::kWidth] = {kInf, kInf, kInf, kInf};   // a null limit
+            if (!limit) limit = kNoLimit;
             for (int c = 0; c < Row::kWidth; ++c) {
                 const float x = xs[c], y = ys[c];
                 float v[5];
@@ -683,8 +665,9 @@ struct Hider::Impl {
                                     ((d1 < 0) & (v[1] <= 0) & (v[2] <= 0) & (v[0] <= 0));
                 const int32_t acd = ((d2 > 0) & (v[3] >= 0) & (v[4] >= 0) & (-v[2] >= 0)) |
                                     ((d2 < 0) & (v[3] <= 0) & (v[4] <= 0) & (-v[2] <= 0));
-                // The corner weights and the depth in whichever triangle holds the sample,
-                // computed as weightsOf does (the same values to the last bit).
+                // The corner weights and the depth in whichever triangle holds the sample:
+                // for a b c, the edge values of b-c, c-a and a-b over their sum; for a c d,
+                // those of c-d, d-a and a-c (the diagonal, reversed).
                 const float a0 = v[1] / d1, a1 = v[2] / d1, a2 = v[0] / d1;
                 const float c0 = v[3] / d2, c2 = v[4] / d2, c3 = -v[2] / d2;
                 const float z1 = a0 * az[0] + a1 * az[1] + a2 * az[2] + 0.0f * az[3];
@@ -703,13 +686,6 @@ struct Hider::Impl {
             return any != 0;
         }
     };
-
-    // Barycentric weights of (x, y) in the quad a b c d split along a-c; false if outside.
-    static bool insideQuad(const float* ax, const float* ay, float x, float y, float w[4]) {
-        QuadSetup quad;
-        quad.set(ax, ay);
-        return quad.weights(x, y, w);
-    }
 
     // --- pieces -------------------------------------------------------------------------
 
