@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 using namespace ribbon;
 using ribbon::test::TestGrid;
@@ -21,36 +22,25 @@ using ribbon::test::TestServices;
 
 namespace {
 
-// Six octaves of noise per point.
-const char* const kNoisy = R"(
-surface noisy(float octaves = 6)
+// Six octaves of noise per point, the noise of q written as `call` (a shader named `name`).
+std::string noisyShader(const char* name, const char* call) {
+    return std::string("surface ") + name + R"((float octaves = 6)
 {
     float sum = 0, scale = 1, i;
     point q = P * 2;
     for (i = 0; i < octaves; i += 1) {
-        sum += scale * (float noise(q) - 0.5);
+        sum += scale * (float )" + call + R"( - 0.5);
         q *= 2;
         scale *= 0.5;
     }
     Ci = color(sum + 0.5);
 }
 )";
-
-// The same octaves through pnoise with no periods: the same values by the point-by-point
-// path, the baseline of the batched noise of a varying point.
-const char* const kNoisyByPoint = R"(
-surface noisybypoint(float octaves = 6)
-{
-    float sum = 0, scale = 1, i;
-    point q = P * 2;
-    for (i = 0; i < octaves; i += 1) {
-        sum += scale * (float pnoise(q, point(0, 0, 0)) - 0.5);
-        q *= 2;
-        scale *= 0.5;
-    }
-    Ci = color(sum + 0.5);
 }
-)";
+// The batched noise of a varying point, and its baseline: the same octaves through pnoise
+// with no periods, the same values by the point-by-point path.
+const std::string kNoisy = noisyShader("noisy", "noise(q)");
+const std::string kNoisyByPoint = noisyShader("noisybypoint", "pnoise(q, point(0, 0, 0))");
 
 // Arithmetic in loops: a uniform loop with a varying if inside, then a loop whose
 // trip count varies per point (8 to 24 iterations) with a varying break.
@@ -216,8 +206,8 @@ void runShader(benchmark::State& state, const char* source, const char* name) {
     state.SetItemsProcessed(state.iterations() * g.n);
 }
 
-void BM_NoiseVM(benchmark::State& state) { runShader(state, kNoisy, "noisy"); }
-void BM_NoiseByPointVM(benchmark::State& state) { runShader(state, kNoisyByPoint, "noisybypoint"); }
+void BM_NoiseVM(benchmark::State& state) { runShader(state, kNoisy.c_str(), "noisy"); }
+void BM_NoiseByPointVM(benchmark::State& state) { runShader(state, kNoisyByPoint.c_str(), "noisybypoint"); }
 void BM_LoopVM(benchmark::State& state) { runShader(state, kLoopy, "loopy"); }
 
 #define RIBBON_GRID_SIZES ->Arg(16)->Arg(64)->Arg(256)->Arg(1024)->Arg(4096)
